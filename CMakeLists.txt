@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.22)
+project(arplace VERSION 0.1.0 DESCRIPTION "Action-Related Places for mobile manipulation" LANGUAGES CXX)
+
+option(ARPLACE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARPLACE_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(ARPLACE_BUILD_APPS "Build the arplace program" ON)
+option(ARPLACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(ARPLACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/ArplaceWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# ---------------------------------------------------------------------------
+# Core library: geometry, grids, models, ARPlace computation. Depends on Eigen only.
+# Sources are globbed per module so that modules can be added without touching this file.
+file(GLOB ARPLACE_CORE_SOURCES CONFIGURE_DEPENDS
+  src/*.cpp src/geometry/*.cpp src/grid/*.cpp src/gsm/*.cpp src/place/*.cpp)
+add_library(arplace ${ARPLACE_CORE_SOURCES})
+add_library(arplace::arplace ALIAS arplace)
+set_target_properties(arplace PROPERTIES EXPORT_NAME arplace)
+target_compile_features(arplace PUBLIC cxx_std_20)
+target_include_directories(arplace PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(arplace PUBLIC Eigen3::Eigen)
+arplace_set_warnings(arplace)
+
+# ---------------------------------------------------------------------------
+# Adapters: files (YAML scenes, JSON models and grids) and pictures (Cairo PNG).
+file(GLOB ARPLACE_IO_SOURCES CONFIGURE_DEPENDS src/io/*.cpp)
+add_library(arplace_io ${ARPLACE_IO_SOURCES})
+add_library(arplace::io ALIAS arplace_io)
+set_target_properties(arplace_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(arplace_io PUBLIC arplace PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+arplace_set_warnings(arplace_io)
+
+file(GLOB ARPLACE_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+add_library(arplace_render ${ARPLACE_RENDER_SOURCES})
+add_library(arplace::render ALIAS arplace_render)
+set_target_properties(arplace_render PROPERTIES EXPORT_NAME render)
+target_link_libraries(arplace_render PUBLIC arplace PRIVATE PkgConfig::CAIRO)
+arplace_set_warnings(arplace_render)
+
+foreach(t arplace arplace_io arplace_render)
+  if(ARPLACE_SANITIZE)
+    target_compile_options(${t} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${t} PUBLIC -fsanitize=address,undefined)
+  endif()
+endforeach()
+
+if(ARPLACE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(ARPLACE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ARPLACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(ARPLACE_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+# ---------------------------------------------------------------------------
+# Install and CMake package: find_package(arplace) gives arplace::arplace, arplace::io, arplace::render.
+install(DIRECTORY include/arplace DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS arplace arplace_io arplace_render EXPORT arplaceTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT arplaceTargets NAMESPACE arplace:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/arplace)
+configure_package_config_file(cmake/arplaceConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/arplaceConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/arplace)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/arplaceConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/arplaceConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/arplaceConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/arplace)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/arplace/models)

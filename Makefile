@@ -1,0 +1,73 @@
+# ARPlace: the two commands of the README are `make demo` and `make test`.
+# Everything else here is what they are made of.
+
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+BUILD ?= build
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 20
+CMAKE_FLAGS ?=
+
+# Debian 12 packages the build, tests and demo need (README: "Dependencies").
+DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
+  libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libcairo2-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+
+.PHONY: demo test deps build unit sanitize fuzz consumer bench clean
+
+demo: build
+	@mkdir -p demo_out
+	./$(BUILD)/apps/arplace query scenes/kitchen.scene.yaml --object cup1 \
+	  --png demo_out/arplace.png --json demo_out/result.json --grid demo_out/grid.json
+	@echo "pictures and results in demo_out/"
+
+test: unit consumer sanitize fuzz
+
+# Installs only what is missing (dpkg -s), so a machine that has everything does not need the network.
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:" $$missing; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS)
+
+unit: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The library as a user gets it: installed to a prefix, found by find_package from a separate project.
+consumer: build
+	cmake --install $(BUILD) --prefix $(BUILD)/install > /dev/null
+	cmake -S tests/cmake_export -B $(BUILD)/consumer -G Ninja -DCMAKE_PREFIX_PATH=$(CURDIR)/$(BUILD)/install
+	cmake --build $(BUILD)/consumer
+	./$(BUILD)/consumer/arplace_consumer $(CURDIR)/$(BUILD)/install/share/arplace/models
+
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARPLACE_SANITIZE=ON -DARPLACE_BUILD_BENCH=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+# Every parser under libFuzzer for a bounded time, starting from the shipped files.
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DARPLACE_BUILD_FUZZ=ON -DARPLACE_BUILD_TESTS=OFF -DARPLACE_BUILD_BENCH=OFF -DARPLACE_BUILD_APPS=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS)
+	@set -e; for f in gsm_json scene_yaml catalog_yaml grid_json; do \
+	  corpus=$(FUZZ_BUILD)/corpus_$$f; mkdir -p $$corpus; \
+	  cp tests/fuzz/seeds/$$f/* $$corpus/ 2>/dev/null || true; \
+	  echo "fuzzing $$f for $(FUZZ_SECONDS) s"; \
+	  ./$(FUZZ_BUILD)/tests/fuzz/fuzz_$$f -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -print_final_stats=0 $$corpus 2>&1 | tail -n 2; \
+	done
+
+bench: build
+	./$(BUILD)/apps/arplace bench
+	./$(BUILD)/bench/arplace_bench --benchmark_min_time=0.2
+
+clean:
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) demo_out

@@ -1,0 +1,37 @@
+#pragma once
+/// @file polygon.hpp
+/// Simple polygons in the plane: area, orientation, simplicity, point containment.
+
+#include "arplace/types.hpp"
+
+#include <span>
+#include <vector>
+
+namespace arplace {
+
+/// Vertices in order; the closing edge from the last to the first vertex is implicit.
+using Polygon = std::vector<Vector2>;
+
+/// Shoelace area: positive for counter-clockwise vertex order [m^2].
+double signedArea(std::span<const Vector2> polygon);
+
+/// True when no two non-adjacent edges intersect or touch, adjacent edges meet only at their shared
+/// vertex, and there are at least three vertices. O(n^2); the models have 20 vertices.
+bool isSimplePolygon(std::span<const Vector2> polygon);
+
+/// Even-odd point-in-polygon test. Points exactly on an edge may go either way.
+bool containsPoint(std::span<const Vector2> polygon, const Vector2& p);
+
+/// Regular polygon with `sides` vertices on a circle of `radius`, counter-clockwise, the first
+/// vertex at angle `-pi/2 - pi/sides` so that edge 0 is at the bottom and parallel to x.
+/// @throws PreconditionError for sides < 3 or radius <= 0
+Polygon regularPolygon(double radius, int sides);
+
+/// Axis-aligned rectangle centred at the origin, counter-clockwise starting at (-l/2, -w/2).
+Polygon centredRectangle(double length, double width);
+
+/// Reflects across the x-axis (y -> -y) and reverses the order so a counter-clockwise polygon stays
+/// counter-clockwise.
+Polygon mirrorAcrossXAxis(std::span<const Vector2> polygon);
+
+}  // namespace arplace

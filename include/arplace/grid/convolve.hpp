@@ -1,0 +1,54 @@
+#pragma once
+/// @file convolve.hpp
+/// Conditioning a grid with the robot's localisation uncertainty (dissertation 4.2.2.3): the value
+/// at a commanded cell c becomes the expectation of the input over where the robot really is,
+/// out(c) = sum_k w(k) * in(c + k), with k the offset (true - believed position) in cells.
+
+#include "arplace/grid/grid.hpp"
+
+#include <span>
+#include <vector>
+
+namespace arplace {
+
+/// Weights over cell offsets in [-radiusX, radiusX] x [-radiusY, radiusY], summing to 1.
+struct Kernel {
+  int radiusX = 0;
+  int radiusY = 0;
+  /// (2*radiusY+1) rows of (2*radiusX+1) weights; weights[(dy+radiusY)*(2*radiusX+1) + dx+radiusX].
+  std::vector<float> weights;
+  /// When the kernel is a product wx(dx) * wy(dy) these hold the factors (and `separable` is set);
+  /// convolution then runs as two 1-D passes.
+  bool separable = false;
+  std::vector<float> wx;
+  std::vector<float> wy;
+
+  /// A kernel that leaves a grid unchanged.
+  static Kernel identity();
+  float at(int dx, int dy) const {
+    return weights[static_cast<std::size_t>((dy + radiusY) * (2 * radiusX + 1) + dx + radiusX)];
+  }
+};
+
+/// The exact Gaussian kernel of a 2x2 position covariance [m^2] on cells of `resolution` [m]: the
+/// weight of an offset is the probability mass of N(0, cov) over that cell (1-D cell integrals by the
+/// error function when the covariance is diagonal, which makes the kernel separable; otherwise the
+/// mass is integrated numerically on a sub-cell lattice), truncated at `truncateSigmas` standard
+/// deviations along each axis and renormalised. A zero covariance gives the identity.
+/// @throws InvalidInput if cov is not finite, symmetric, positive semi-definite
+Kernel gaussianKernel(const Matrix2& cov, double resolution, double truncateSigmas = 4.0);
+
+/// A kernel from weighted samples of the offset true - believed position [m] (e.g. a particle
+/// filter's particles minus the mean pose, in the grid's axes): each weight is assigned to the cell
+/// containing its offset, cells centred on offset 0 (dissertation 4.2.2.3). Weights are normalised.
+/// @throws InvalidInput for an empty set, negative or non-finite weights, or a zero total
+Kernel particleKernel(std::span<const Vector2> offsets, std::span<const double> weights, double resolution);
+
+/// out(c) = sum_k w(k) * in(c + k), in taken as 0 outside its grid. `out` is re-shaped to in's
+/// geometry; `scratch` is a buffer for the separable path. No allocation once warmed up.
+void convolve(const Grid& in, const Kernel& kernel, Grid& out, Grid& scratch);
+
+/// Mirrors a kernel across the x-axis (dy -> -dy), for left-arm problems (dissertation 5.4).
+Kernel mirrorKernelY(const Kernel& kernel);
+
+}  // namespace arplace

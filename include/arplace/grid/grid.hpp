@@ -1,0 +1,95 @@
+#pragma once
+/// @file grid.hpp
+/// Axis-aligned 2-D grids of floats and their algebra (max, product, weighted sum, mask, argmax).
+///
+/// Layout (DESIGN.md §6): cell (ix, iy) covers [origin.x + ix*r, origin.x + (ix+1)*r) x
+/// [origin.y + iy*r, ...); data is row-major starting at cell (0, 0), rows run along +x and
+/// successive rows go +y; a cell's value stands for its centre. A grid lives in one frame (the world,
+/// or the relative feature space of an edge); the frame is the caller's to know.
+
+#include "arplace/types.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace arplace {
+
+/// Where the cells of a grid are.
+struct GridGeometry {
+  Vector2 origin = Vector2::Zero();  ///< lower-left corner of cell (0, 0) [m]
+  double resolution = 0.05;          ///< edge length of a cell [m/cell]
+  int width = 0;                     ///< cells along x
+  int height = 0;                    ///< cells along y
+
+  std::size_t cellCount() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+  /// Centre of cell (ix, iy) [m].
+  Vector2 cellCentre(int ix, int iy) const;
+  /// The cell containing p (half-open cells), nullopt outside the grid.
+  std::optional<Index2> cellOf(const Vector2& p) const;
+  /// Row-major linear index of (ix, iy).
+  std::size_t linearIndex(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(ix); }
+  /// Upper-right corner of the last cell [m].
+  Vector2 upperCorner() const;
+  bool operator==(const GridGeometry& other) const;
+
+  /// The smallest grid of cells of `resolution` whose lattice contains the origin (0, 0) as a cell
+  /// corner and which covers [xmin, xmax] x [ymin, ymax].
+  /// @throws PreconditionError for a non-positive resolution or an empty or non-finite box
+  static GridGeometry covering(double xmin, double ymin, double xmax, double ymax, double resolution);
+};
+
+/// A grid of float values over a GridGeometry. Value type with defaulted copy and move.
+class Grid {
+ public:
+  Grid() = default;
+  explicit Grid(const GridGeometry& geometry, float value = 0.0f);
+
+  const GridGeometry& geometry() const { return geometry_; }
+  int width() const { return geometry_.width; }
+  int height() const { return geometry_.height; }
+
+  float& at(int ix, int iy) { return data_[geometry_.linearIndex(ix, iy)]; }
+  float at(int ix, int iy) const { return data_[geometry_.linearIndex(ix, iy)]; }
+  std::span<float> data() { return data_; }
+  std::span<const float> data() const { return data_; }
+
+  void fill(float value);
+  /// Re-shapes to `geometry` (reusing capacity: no allocation when it does not grow) and fills.
+  void reset(const GridGeometry& geometry, float value = 0.0f);
+
+ private:
+  GridGeometry geometry_;
+  std::vector<float> data_;
+};
+
+/// The cell with the largest value; ties go to the first in row-major order.
+struct CellValue {
+  int ix = -1;
+  int iy = -1;
+  float value = 0.0f;
+  bool valid() const { return ix >= 0; }
+};
+
+/// Argmax over all cells; invalid for an empty grid. NaN cells are ignored.
+CellValue argmax(const Grid& grid);
+
+/// acc = max(acc, other) per cell. @throws PreconditionError if the geometries differ.
+void maxInto(Grid& acc, const Grid& other);
+/// acc = max(acc, other) per cell, and labels[cell] = label where other is strictly larger.
+/// `labels` must have one entry per cell.
+void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label);
+/// acc *= other per cell.
+void multiplyInto(Grid& acc, const Grid& other);
+/// acc += weight * other per cell.
+void addScaledInto(Grid& acc, const Grid& other, float weight);
+/// Sets acc to 0 wherever mask is 0 (mask values are taken as booleans: != 0 keeps the cell).
+void maskInto(Grid& acc, const Grid& mask);
+/// Sum of all cells.
+double sum(const Grid& grid);
+/// Largest |a - b| over all cells. @throws PreconditionError if the geometries differ.
+double maxAbsDifference(const Grid& a, const Grid& b);
+
+}  // namespace arplace

@@ -1,0 +1,24 @@
+#pragma once
+/// @file resample.hpp
+/// Resampling between grids in different frames (an edge's relative feature space and the world).
+
+#include "arplace/geometry/pose.hpp"
+#include "arplace/grid/grid.hpp"
+
+namespace arplace {
+
+/// For every cell of `dst` (in frame D), dst(c) = bilinear interpolation of `src` (in frame S) at
+/// the cell centre expressed in S, where `dstFromSrc` maps S coordinates into D. Values of `src`
+/// are taken at its cell centres; outside src's cells the value is 0 (interpolated towards 0 over
+/// the last half cell). Only the part of dst that src's footprint can reach is visited; the rest of
+/// dst is set to 0.
+void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst);
+
+/// Like resampleInto but nearest-cell instead of bilinear (exact for aligned lattices).
+void resampleNearestInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst);
+
+/// Mirrors a grid whose lattice is symmetric about y = 0 (origin.y = -height*resolution/2) across
+/// the x-axis: out(ix, iy) = in(ix, height-1-iy). @throws PreconditionError if not symmetric.
+void mirrorGridY(const Grid& in, Grid& out);
+
+}  // namespace arplace

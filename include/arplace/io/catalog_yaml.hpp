@@ -1,0 +1,23 @@
+#pragma once
+/// @file catalog_yaml.hpp
+/// `models/catalog.yaml` (DESIGN.md §4) and the model files it names.
+
+#include "arplace/place/catalog.hpp"
+
+#include <filesystem>
+#include <string_view>
+
+namespace arplace::io {
+
+/// Parses catalog YAML text without loading models (models map left empty); model paths are
+/// returned in `modelFiles` as grasp -> arm -> path relative to the catalog.
+/// @throws arplace::InvalidInput naming source and field
+ModelCatalog parseCatalog(std::string_view yaml, std::string_view source,
+                          std::map<std::string, std::map<Arm, std::string>>* modelFiles);
+
+/// Loads `dir/catalog.yaml` and every model it names (paths relative to dir); checks that each
+/// model's grasp and arm match its catalog entry.
+/// @throws arplace::InvalidInput for the catalog, arplace::ModelError for a model file
+ModelCatalog loadCatalog(const std::filesystem::path& dir);
+
+}  // namespace arplace::io

@@ -1,0 +1,66 @@
+#pragma once
+/// @file query.hpp
+/// The ARPlace of one object in the world (dissertation 4.2, 5.3, 5.4, 5.7): every type of its
+/// belief, every grasp of the type, every arm of the task and every edge of its table; max over
+/// edges, arms and grasps, weighted sum over types. Refinements (obstacles, repeller, two objects,
+/// utility, diagnosis) are applied to the result by later stages.
+
+#include "arplace/grid/grid.hpp"
+#include "arplace/place/catalog.hpp"
+#include "arplace/place/edge_arplace.hpp"
+#include "arplace/place/scene.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace arplace {
+
+/// Where a cell's probability came from.
+struct ArplaceSource {
+  std::string type;
+  std::string grasp;
+  Arm arm = Arm::Right;
+  std::string table;
+  int edge = 0;
+  double yaw = 0.0;  ///< the yaw of a robot facing that edge [rad]
+};
+
+/// A named intermediate grid (per type, grasp, arm), for pictures like Fig. 7.20.
+struct Layer {
+  std::string name;
+  Grid grid;
+};
+
+struct QueryOptions {
+  bool keepLayers = false;  ///< fill ObjectArplace::layers
+};
+
+/// The probability ARPlace of one object in the world grid.
+struct ObjectArplace {
+  Grid probability;                  ///< world grid, p in [0, 1]
+  std::vector<std::int16_t> label;   ///< per cell: index into `sources`, -1 where p = 0
+  std::vector<ArplaceSource> sources;
+  std::vector<Layer> layers;
+  std::map<std::string, double> timingMs;  ///< reconstruct, sum, kernel, condition, resample, merge, overall
+  int edgesComputed = 0;
+};
+
+/// The RFS localisation uncertainty of `robot` for an edge whose +dx axis has yaw `rfsYaw`.
+RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw);
+
+/// Computes the ARPlace of `object` on the cells of `world`.
+/// @throws InvalidInput if the object's table, a type or a grasp is unknown to scene or catalog
+ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
+                                   const GridGeometry& world, const QueryOptions& options = {});
+
+/// The best cell of a probability grid with its source.
+struct BestPlace {
+  bool found = false;   ///< false when every cell is 0
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  double p = 0.0;
+  ArplaceSource source;
+};
+BestPlace bestPlace(const ObjectArplace& arplace);
+
+}  // namespace arplace

@@ -1,0 +1,100 @@
+#pragma once
+/// @file scene.hpp
+/// The robot's belief about its world (DESIGN.md §4): its own pose estimate, tables, obstacles,
+/// objects with pose estimates and type beliefs, past failures and the task's weights. A plain
+/// value; reading and writing files is in io/scene_yaml.hpp.
+
+#include "arplace/geometry/pose.hpp"
+#include "arplace/geometry/table.hpp"
+#include "arplace/grid/grid.hpp"
+#include "arplace/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace arplace {
+
+/// One weighted hypothesis of the robot's position, e.g. a particle of a particle filter.
+struct Particle {
+  Vector2 position;  ///< world [m]
+  double weight = 1.0;
+};
+
+/// The robot's estimate of its own base pose.
+struct RobotEstimate {
+  Pose2 pose;                              ///< mean pose in W
+  Matrix3 covariance = Matrix3::Zero();    ///< (x, y, yaw); from a 2x2 the yaw entries are 0
+  std::vector<Particle> particles;         ///< when non-empty, used instead of the covariance
+};
+
+/// A rectangle the base must not overlap (DESIGN.md §4 `obstacles`).
+struct Obstacle {
+  std::string name;
+  Pose2 pose;               ///< centre and orientation in W
+  double length = 0.0;      ///< along the obstacle's x [m]
+  double width = 0.0;       ///< along its y [m]
+  std::optional<Matrix2> covariance;  ///< of its (x, y) [m^2]
+};
+
+/// An object on a table with its estimated pose and type belief.
+struct SceneObject {
+  std::string name;
+  std::string table;                     ///< name of the table it stands on
+  Vector2 position = Vector2::Zero();    ///< world (x, y) [m]
+  std::optional<double> yaw;             ///< world yaw [rad]; nullopt = uniform over (-pi, pi]
+  Matrix3 covariance = Matrix3::Zero();  ///< (x, y, yaw); yaw entries ignored when yaw is unknown
+  std::vector<std::pair<std::string, double>> types;  ///< belief over types, sums to 1
+};
+
+/// The task's importance weights (dissertation 6.2).
+struct TaskWeights {
+  std::vector<Arm> arms{Arm::Right, Arm::Left};
+  double wSuccess = 30.0;  ///< [s]
+  double wTime = 0.0;      ///< [1]
+  double wEnergy = 0.0;
+};
+
+/// Grid settings: resolution and optional world bounds [xmin, ymin, xmax, ymax].
+struct GridSpec {
+  double resolution = 0.05;  ///< [m]
+  std::optional<std::array<double, 4>> bounds;
+};
+
+/// Monte-Carlo settings.
+struct SamplingSpec {
+  int objectSamples = 100;
+  std::uint64_t seed = 1;
+};
+
+struct Scene {
+  int version = 1;
+  GridSpec grid;
+  SamplingSpec samples;
+  RobotEstimate robot;
+  std::vector<Table> tables;
+  std::vector<Obstacle> obstacles;
+  std::vector<SceneObject> objects;
+  std::vector<Vector2> failures;   ///< places where a grasp already failed (repeller, 5.8)
+  TaskWeights task;
+  std::string models;              ///< model directory as written in the file
+  std::optional<Pose2> putDown;    ///< e.g. a dishwasher, for plans
+
+  /// nullptr when absent.
+  const Table* findTable(const std::string& name) const;
+  const SceneObject* findObject(const std::string& name) const;
+};
+
+/// The world grid of a scene: `grid.bounds` when given, else the bounding box of the tables, the
+/// obstacles and the robot grown by `margin` [m] on every side.
+GridGeometry sceneGridGeometry(const Scene& scene, double margin = 1.2);
+
+/// Checks cross-field consistency that a file parser cannot see field by field (objects on known
+/// tables, unique names, type beliefs summing to 1 within 1e-6, covariances PSD, at least one arm).
+/// @throws InvalidInput naming `source` and the field
+void validateScene(const Scene& scene, std::string_view source);
+
+}  // namespace arplace
