@@ -1,7 +1,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(arplace_cli main.cpp cmd_query.cpp cmd_bench.cpp)
 set_target_properties(arplace_cli PROPERTIES OUTPUT_NAME arplace)
-target_link_libraries(arplace_cli PRIVATE arplace::arplace arplace::io arplace::render CLI11::CLI11)
+target_link_libraries(arplace_cli PRIVATE arplace::arplace arplace::io arplace::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 arplace_set_warnings(arplace_cli)
 install(TARGETS arplace_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

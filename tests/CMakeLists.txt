@@ -5,7 +5,11 @@ include(GoogleTest)
 file(GLOB_RECURSE ARPLACE_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(arplace_tests ${ARPLACE_TEST_SOURCES})
 target_include_directories(arplace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(arplace_tests PRIVATE arplace::arplace arplace::io arplace::render GTest::gtest GTest::gmock GTest::gtest_main)
+target_link_libraries(arplace_tests PRIVATE arplace::arplace arplace::io arplace::render GTest::gtest GTest::gmock GTest::gtest_main
+  nlohmann_json::nlohmann_json)
+if(TARGET arplace_cli)
+  add_dependencies(arplace_tests arplace_cli)  # tests/unit/cli runs the real program
+endif()
 target_compile_definitions(arplace_tests PRIVATE
   ARPLACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARPLACE_CLI="$<$<TARGET_EXISTS:arplace_cli>:$<TARGET_FILE:arplace_cli>>")
@@ -18,9 +22,4 @@ target_link_libraries(arplace_alloc_tests PRIVATE arplace::arplace arplace::io G
 target_compile_definitions(arplace_alloc_tests PRIVATE ARPLACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(NOT ARPLACE_SANITIZE)
   add_test(NAME no_allocation_in_steady_state COMMAND arplace_alloc_tests)
-endif()
-
-# Command-line contract (exit codes, messages, outputs) runs the real program.
-if(TARGET arplace_cli)
-  add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:arplace_cli> ${PROJECT_SOURCE_DIR})
 endif()

@@ -23,8 +23,9 @@ Matrix2 rotateCovarianceIntoFrame(const Matrix2& cov, double yaw);
 /// position-yaw correlations rotate with the position block.
 Matrix3 rotateCovarianceIntoFrame(const Matrix3& cov, double yaw);
 
-/// Lower-triangular L with L * L^T = cov for a positive semi-definite matrix (an LDLT with
-/// negative round-off pivots clamped to zero). Use it to sample: mean + L * z, z ~ N(0, I).
+/// A factor L with L * L^T = cov for a positive semi-definite matrix: the (lower-triangular)
+/// Cholesky factor when cov is positive definite, else the eigen square root V * sqrt(max(D, 0)).
+/// Use it to sample: mean + L * z, z ~ N(0, I).
 Eigen::MatrixXd choleskyFactorPsd(const Eigen::MatrixXd& cov);
 
 }  // namespace arplace

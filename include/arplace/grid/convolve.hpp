@@ -38,11 +38,21 @@ struct Kernel {
 /// @throws InvalidInput if cov is not finite, symmetric, positive semi-definite
 Kernel gaussianKernel(const Matrix2& cov, double resolution, double truncateSigmas = 4.0);
 
+/// gaussianKernel() into an existing kernel, reusing its buffers: no allocation once `out` has
+/// the capacity (the query path calls this every time).
+/// @throws InvalidInput as gaussianKernel()
+void gaussianKernelInto(Kernel& out, const Matrix2& cov, double resolution, double truncateSigmas = 4.0);
+
 /// A kernel from weighted samples of the offset true - believed position [m] (e.g. a particle
 /// filter's particles minus the mean pose, in the grid's axes): each weight is assigned to the cell
 /// containing its offset, cells centred on offset 0 (dissertation 4.2.2.3). Weights are normalised.
 /// @throws InvalidInput for an empty set, negative or non-finite weights, or a zero total
 Kernel particleKernel(std::span<const Vector2> offsets, std::span<const double> weights, double resolution);
+
+/// particleKernel() into an existing kernel, reusing its buffers (no allocation once warmed up).
+/// @throws InvalidInput as particleKernel()
+void particleKernelInto(Kernel& out, std::span<const Vector2> offsets, std::span<const double> weights,
+                        double resolution);
 
 /// out(c) = sum_k w(k) * in(c + k), in taken as 0 outside its grid. `out` is re-shaped to in's
 /// geometry; `scratch` is a buffer for the separable path. No allocation once warmed up.

@@ -42,8 +42,10 @@ class CoverageCounter {
   int polygons_ = 0;
   // Difference buffer with one extra column per row: +1 at a span's first cell, -1 after its last.
   std::vector<std::int32_t> diff_;
-  // Per-row crossing buckets reused between polygons.
-  std::vector<float> crossings_;
+  // Per-row crossing buckets reused between polygons: each crossing is stored as the index of the
+  // first cell whose centre is at or right of it (clamped to [0, width]), which keeps the
+  // comparison with cell centres exact.
+  std::vector<std::int32_t> crossings_;
   std::vector<std::int32_t> crossingCount_;
   int bucketCapacity_ = 0;
 };

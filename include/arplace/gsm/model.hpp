@@ -57,6 +57,9 @@ class GeneralizedSuccessModel {
   /// Feature-space polygon (CCW) for two features; for one feature two points {min} and {max}.
   std::vector<std::vector<double>> domain;
   TrainingInfo training;
+  /// Free text stored with the model (optional "note" in the file), e.g. that a model is synthetic
+  /// and how it was made. Not used by any computation.
+  std::string note;
 
   int featureCount() const { return static_cast<int>(features.size()); }
   int modeCount() const { return static_cast<int>(modes.cols()); }
@@ -66,11 +69,24 @@ class GeneralizedSuccessModel {
   /// truncated to the degree and the feature count.
   int monomialCount() const;
 
-  /// True when (dxObj, dpsiObj) lies inside the domain (dpsiObj ignored by one-feature models).
-  /// The angle is normalised to (-pi, pi] first.
+  /// True when (dxObj, dpsiObj) lies inside the domain or on its border (dpsiObj ignored by
+  /// one-feature models).
+  ///
+  /// Angle rule: dpsi is periodic. With psi = normalizeAngle(dpsiObj) in (-pi, pi], the
+  /// representatives psi, psi - 2 pi and psi + 2 pi are tried in that order and the first that lies
+  /// inside the domain polygon is used (and is the value fed to the regression by reconstruct()).
+  /// A domain may therefore extend outside (-pi, pi], e.g. dpsi from -3.6 to -0.3 [rad], to be
+  /// continuous across the wrap. Non-finite features are never inside.
   bool inDomain(double dxObj, double dpsiObj) const;
 
-  /// Reconstructs the boundary for the features into `out` (resized to landmarkCount).
+  /// The representative of dpsiObj (see inDomain()) that the model uses, or nullopt when
+  /// (dxObj, dpsiObj) is outside the domain. One-feature models return 0 for any dpsiObj when dxObj
+  /// is inside. [rad]
+  std::optional<double> domainAngle(double dxObj, double dpsiObj) const;
+
+  /// Reconstructs the boundary for the features into `out` (resized to landmarkCount): RFS
+  /// (dx_rob, dy_rob) vertices [m], counter-clockwise. Does not allocate when `out` and `ws`
+  /// already have the right sizes (after the first call with them).
   /// @return false when there is no boundary (outside the domain, not simple, non-positive area);
   ///         `out` is then unspecified.
   bool reconstruct(double dxObj, double dpsiObj, Polygon& out, ReconstructionWorkspace& ws) const;
@@ -79,7 +95,8 @@ class GeneralizedSuccessModel {
 
   /// Checks every invariant of DESIGN.md §3 (feature names, lengths of mean, modes, eigenvalues,
   /// coefficients, domain, finite numbers, unit modes to 1e-6, descending eigenvalues, energies in
-  /// [0, 1]).
+  /// [0, 1]). Independent of the file format; the field names in messages are the file's
+  /// ("modes[2]", "regression.coefficients[0][3]", "training.energy[1]").
   /// @throws ModelError naming `source` and the field
   void validate(std::string_view source) const;
 };

@@ -5,32 +5,101 @@
 
 #include "arplace/gsm/model.hpp"
 
+#include <optional>
+#include <string>
+
 namespace arplace {
 
-/// A model whose boundary is the same convex polygon for every feature value in a box domain
-/// (no modes). With zero uncertainty its ARPlace is exactly that polygon (dissertation 4.2.2.1).
+/// A model whose boundary is the same polygon (taken as is: landmarks = its vertex count) for every
+/// feature value in a box domain: dx_obj in [dxMin, dxMax] and, when usesYaw, dpsi_obj in
+/// [-pi, pi] (so every angle is inside). No modes, no eigenvalues, 0 x M coefficients. With zero
+/// uncertainty its ARPlace is exactly that polygon (dissertation 4.2.2.1).
+/// @throws PreconditionError for a boundary that is not simple and CCW or an empty dx range
 GeneralizedSuccessModel constantBoundaryModel(const Polygon& boundary, double dxMin, double dxMax,
                                               bool usesYaw, const std::string& grasp = "side");
 
-/// A model whose boundary is a fixed polygon translated by (ax * dx_obj + bx, ...): two exact
-/// translation modes, linear regression. The boundary for dx_obj is `shape` + (slopeX * dx_obj,
-/// slopeY * dx_obj + yawY * sin(dpsi_obj))... see the implementation for the exact family.
+/// A model whose boundary is a fixed polygon translated along dx in proportion to dx_obj, exactly:
+///
+///     boundary(dx_obj, dpsi_obj) = shape + (slopeX * dx_obj, 0)   for dx_obj in [dxMin, dxMax]
+///
+/// independent of dpsi_obj (any dpsi in (-pi, pi] is inside the domain when usesYaw). Written as
+/// a PDM with one mode: mean = shape, mode u = (1/sqrt(L), 0, 1/sqrt(L), 0, ...) (all
+/// x-components, unit length, L = shape's vertex count), regression row [0, slopeX*sqrt(L), 0, 0,
+/// 0, 0] (two features) or [0, slopeX*sqrt(L), 0] (one feature), so b = slopeX*sqrt(L)*dx_obj and
+/// b*u moves every vertex by slopeX*dx_obj along dx. Eigenvalue: the variance of b for dx_obj
+/// uniform on the domain, slopeX^2 L (dxMax - dxMin)^2 / 12; energy [1]; r2 [1].
 struct TranslatingModelSpec {
-  Polygon shape;         ///< boundary at dx_obj = 0, dpsi = 0 [m, RFS], CCW, 20 vertices
-  double slopeX = -1.0;  ///< boundary moves by slopeX * dx_obj along dx
-  double dxMin = 0.0, dxMax = 0.7;
-  bool usesYaw = true;
+  Polygon shape;         ///< boundary at dx_obj = 0 [m, RFS], simple, CCW, at least 3 vertices
+  double slopeX = -1.0;  ///< the boundary moves by slopeX * dx_obj along dx [m/m]
+  double dxMin = 0.0, dxMax = 0.7;  ///< domain of dx_obj [m]
+  bool usesYaw = true;   ///< features {dx_obj, dpsi_obj} (dpsi domain [-pi, pi]) or {dx_obj}
   std::string grasp = "side";
 };
+/// @throws PreconditionError for a shape that is not simple and CCW or an empty dx range
 GeneralizedSuccessModel translatingModel(const TranslatingModelSpec& spec);
 
+/// The analytic success regions behind syntheticB21rModel(), right arm, in the RFS [m, rad].
+///
+/// Robot base at b = (dx_rob, dy_rob) facing +dx; its right shoulder at s = b + shoulderOffset
+/// (12 cm to the right of the base centre, Appendix A); object at o = (dx_obj, 0). A base position
+/// b is in the success region S(dx_obj, dpsi_obj) when
+///   - dx_rob <= bumpLimit (-0.26: the base, radius 0.25 m, would bump into the table), and, with
+///     d = o - s,
+///   - d.x >= minForwardReach (0.15: the object is in front of the shoulder),
+///   - rMin <= |d| <= rMax, and
+///   - for the side grasp (usesYaw): the angle between s - o and the handle direction
+///     (cos dpsi_obj, sin dpsi_obj) is at most maxHandleAngle (65 deg: the gripper approaches the
+///     handle from its side).
+/// This is a hand-made geometric family, not the outcome of any experiment.
+struct B21rRegionSpec {
+  std::string grasp;                ///< "side" or "top"
+  double rMin = 0.0;                ///< [m] side 0.35, top 0.25
+  double rMax = 0.0;                ///< [m] side 0.72, top 0.62
+  bool usesYaw = false;             ///< side: true (handle angle condition), top: false
+  double maxHandleAngle = 65.0 * kPi / 180.0;  ///< [rad]
+  double bumpLimit = -0.26;         ///< largest dx_rob [m]
+  double minForwardReach = 0.15;    ///< smallest (o - s).x [m]
+  Vector2 shoulderOffset{0.0, -0.12};  ///< s - b [m]
+  /// Sampling grid of the features (inclusive): dx_obj from dxFirst to dxLast in dxStep [m];
+  /// dpsi_obj from dpsiFirst to dpsiLast in dpsiSteps equal steps [rad] (side only).
+  double dxFirst = 0.05, dxLast = 0.65, dxStep = 0.05;
+  double dpsiFirst = -3.5, dpsiLast = -0.35;
+  int dpsiSteps = 21;
+  int landmarks = 20;               ///< rays from the centroid
+  double lattice = 0.005;           ///< centroid lattice spacing [m]
+  double march = 0.005;             ///< ray march step [m]
+  double bisection = 0.001;         ///< final ray resolution [m]
+  double energyToKeep = 0.99;       ///< PDM energy
+};
+
+/// The spec of the shipped "side" or "top" family. @throws PreconditionError for other grasps
+B21rRegionSpec b21rRegionSpec(const std::string& grasp);
+
+/// True when base position `base` (RFS [m]) lies in S(dxObj, dpsiObj). dpsiObj is ignored when
+/// !spec.usesYaw.
+bool b21rRegionContains(const B21rRegionSpec& spec, double dxObj, double dpsiObj, const Vector2& base);
+
+/// Centroid of S on the lattice {(i, j) * spec.lattice} (mean of the lattice points inside), or
+/// nullopt when no lattice point is inside.
+std::optional<Vector2> b21rRegionCentroid(const B21rRegionSpec& spec, double dxObj, double dpsiObj);
+
+/// The analytic landmark boundary of S: spec.landmarks rays from the lattice centroid at angles
+/// 2 pi i / landmarks (CCW, i = 0 along +dx); each landmark is the last inside point along its
+/// ray, found by marching in spec.march steps to twice rMax and bisecting the last step to
+/// spec.bisection. nullopt when S is empty or some ray finds no inside point.
+std::optional<Polygon> b21rAnalyticBoundary(const B21rRegionSpec& spec, double dxObj, double dpsiObj);
+
 /// The shipped synthetic B21r-like models: "side" (cup handle grasp, depends on dx_obj and
-/// dpsi_obj) and "top" (depends on dx_obj only), right arm. Their boundaries follow the shapes of
-/// the dissertation's Figs. 4.7, 4.13 and 5.2 qualitatively: a region 0.25 m or more from the edge
-/// (the base would bump into the table closer than its radius), shifting with the object, for the
-/// side grasp displaced along the edge by the handle direction and empty where the handle faces
-/// away. Built by sampling an analytic family over the domain and fitting the PDM and regression
-/// of pdm.hpp, like a learned model.
+/// dpsi_obj) and "top" (depends on dx_obj only), right arm. SYNTHETIC, not learned: the analytic
+/// regions of B21rRegionSpec are sampled on the spec's feature grid, poses whose boundary is missing
+/// or not a simple CCW polygon are skipped, the domain box is shrunk until every training pose in it
+/// has a boundary (docs/model-format.md gives the rule and the resulting boxes), and the PDM
+/// (energy 0.99) and the degree-2 regression of pdm.hpp are fitted to the boundaries inside the
+/// domain, like a learned model. Deterministic.
+/// @throws PreconditionError for a grasp other than "side" or "top"
 GeneralizedSuccessModel syntheticB21rModel(const std::string& grasp);
+
+/// Like syntheticB21rModel(spec.grasp) for any spec (used by tests and the generator).
+GeneralizedSuccessModel syntheticB21rModel(const B21rRegionSpec& spec);
 
 }  // namespace arplace

@@ -80,7 +80,7 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::vector<Vector2> failures;   ///< places where a grasp already failed (repeller, 5.8)
   TaskWeights task;
-  std::string models;              ///< model directory as written in the file
+  std::string models = "../models";  ///< model directory as written in the file (relative to it)
   std::optional<Pose2> putDown;    ///< e.g. a dishwasher, for plans
 
   /// nullptr when absent.
@@ -92,9 +92,19 @@ struct Scene {
 /// obstacles and the robot grown by `margin` [m] on every side.
 GridGeometry sceneGridGeometry(const Scene& scene, double margin = 1.2);
 
+/// Largest grid (width * height cells) that validateScene accepts for sceneGridGeometry(scene).
+inline constexpr double kMaxSceneGridCells = 4.0e6;
+
 /// Checks cross-field consistency that a file parser cannot see field by field (objects on known
-/// tables, unique names, type beliefs summing to 1 within 1e-6, covariances PSD, at least one arm).
-/// @throws InvalidInput naming `source` and the field
+/// tables, unique names, type beliefs summing to 1 within 1e-6, covariances PSD, at least one arm),
+/// and repeats the per-field range checks of the file format for scenes built in code: finite
+/// numbers, version 1, resolution in (0, 1], bounds with xmin < xmax and ymin < ymax, samples in
+/// [1, 100000], particle weights >= 0 with a positive sum (and then a zero covariance), table
+/// outlines simple and counter-clockwise, heights and sizes > 0, each object's position inside its
+/// table's outline, distinct arms, non-negative task weights, a non-empty `models`, and a grid of
+/// at most kMaxSceneGridCells cells.
+/// @throws InvalidInput naming `source` and the field, e.g.
+///         "scene.yaml: objects[1].on: unknown table 'counter'"
 void validateScene(const Scene& scene, std::string_view source);
 
 }  // namespace arplace

@@ -1,0 +1,63 @@
+#pragma once
+/// @file benchmark.hpp
+/// The runtime measurement of the dissertation's Fig. 4.12, shared by `arplace bench` and the
+/// Google Benchmark suite: one edge, 100 object samples, a 2 m x 2 m area, per-step timings, and a
+/// naive reference of the dissertation's method measured on the same inputs in the same run.
+
+#include "arplace/geometry/pose.hpp"
+#include "arplace/grid/grid.hpp"
+#include "arplace/gsm/model.hpp"
+#include "arplace/place/edge_arplace.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace arplace {
+
+/// Inputs of the Fig. 4.11/4.12 case: the shipped synthetic side-grasp model, a cup at
+/// dx_obj = 0.2 m, dpsi_obj = -pi/2 with sigma_dx = sigma_dy = 0.02 m, sigma_dpsi = 0.3 rad; robot
+/// sigma 0.03 m; a 2 m x 2 m world area around the place (RFS frame = world frame rotated by 30 deg).
+struct Fig412Case {
+  GeneralizedSuccessModel model;
+  EdgeProblem problem;   ///< problem.model points into `model`: do not copy a Fig412Case
+  GridGeometry world;    ///< the 2 m x 2 m area
+  Pose2 worldFromRfs;
+  Fig412Case() = default;
+  Fig412Case(const Fig412Case&) = delete;
+  Fig412Case& operator=(const Fig412Case&) = delete;
+};
+
+/// Fills `out` for a cell size [m] and sample count.
+void makeFig412Case(double resolution, int samples, Fig412Case& out);
+
+/// The dissertation's method as its Matlab code did it, as the speed-up reference: sample and
+/// reconstruct the boundaries, test every cell of the 2 m x 2 m world area against every boundary
+/// (point in polygon), and condition by a direct 2-D sum over the kernel. Writes the world grid.
+struct NaiveTimings {
+  double reconstruct = 0.0, sum = 0.0, kernel = 0.0, condition = 0.0, overall = 0.0;  ///< [ms]
+};
+void computeNaiveReference(const Fig412Case& c, Grid& out, NaiveTimings* timings = nullptr);
+
+/// One row of the benchmark table (DESIGN.md §6 `bench --json`).
+struct BenchmarkRow {
+  std::string caseName;
+  std::string step;
+  double resolution = 0.0;
+  int samples = 0;
+  double medianMs = 0.0;
+  double p10Ms = 0.0;
+  double p90Ms = 0.0;
+  std::optional<double> naiveMedianMs;
+  std::optional<double> speedupVsNaive;
+};
+
+/// Runs the single-edge case `runs` times at each resolution (after one warm-up run) and returns
+/// rows for the steps reconstruct, sum, kernel, condition, resample and overall; the overall rows
+/// carry the naive reference's median and the speed-up, measured interleaved in the same run.
+std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs);
+
+/// Median and the p-th percentile (nearest rank) of a sample; the input is sorted in place.
+double percentile(std::vector<double>& values, double p);
+
+}  // namespace arplace

@@ -1,0 +1,72 @@
+#include "arplace/geometry/covariance.hpp"
+
+#include "arplace/error.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace arplace {
+
+void checkCovariance(const Eigen::MatrixXd& cov, std::string_view source, std::string_view field) {
+  if (cov.rows() != cov.cols() || cov.rows() == 0) {
+    std::ostringstream os;
+    os << "must be a square matrix, got " << cov.rows() << "x" << cov.cols();
+    throw InvalidInput(source, field, os.str());
+  }
+  const Eigen::Index n = cov.rows();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!std::isfinite(cov(i, j))) {
+        std::ostringstream os;
+        os << "entry [" << i << "][" << j << "] is not finite (" << cov(i, j) << ")";
+        throw InvalidInput(source, field, os.str());
+      }
+  // Relative to the largest entry: covariances in m^2 are often ~1e-4, so an absolute tolerance would
+  // let real asymmetries through.
+  const double scale = cov.cwiseAbs().maxCoeff();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = i + 1; j < n; ++j)
+      if (std::abs(cov(i, j) - cov(j, i)) > 1e-9 * scale) {
+        std::ostringstream os;
+        os << "not symmetric: [" << i << "][" << j << "] = " << cov(i, j) << " but [" << j << "][" << i
+           << "] = " << cov(j, i);
+        throw InvalidInput(source, field, os.str());
+      }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(cov, Eigen::EigenvaluesOnly);
+  const double smallest = solver.eigenvalues().minCoeff();
+  const double largest = solver.eigenvalues().maxCoeff();
+  if (smallest < -1e-12 * std::max(1.0, largest)) {
+    std::ostringstream os;
+    os << "not positive semi-definite (smallest eigenvalue " << smallest << ")";
+    throw InvalidInput(source, field, os.str());
+  }
+}
+
+Matrix2 rotateCovarianceIntoFrame(const Matrix2& cov, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Matrix2 r;
+  r << c, -s, s, c;
+  return r.transpose() * cov * r;
+}
+
+Matrix3 rotateCovarianceIntoFrame(const Matrix3& cov, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Matrix3 r = Matrix3::Identity();
+  r.topLeftCorner<2, 2>() << c, -s, s, c;
+  return r.transpose() * cov * r;
+}
+
+Eigen::MatrixXd choleskyFactorPsd(const Eigen::MatrixXd& cov) {
+  ARPLACE_REQUIRE(cov.rows() == cov.cols(), "choleskyFactorPsd needs a square matrix");
+  ARPLACE_REQUIRE(cov.allFinite(), "choleskyFactorPsd needs a finite matrix");
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  if (llt.info() == Eigen::Success) return llt.matrixL();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(cov);
+  const Eigen::VectorXd roots = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  return solver.eigenvectors() * roots.asDiagonal();
+}
+
+}  // namespace arplace

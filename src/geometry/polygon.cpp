@@ -1,0 +1,119 @@
+#include "arplace/geometry/polygon.hpp"
+
+#include "arplace/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace arplace {
+namespace {
+
+double cross(const Vector2& a, const Vector2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Orientation of c against the line a->b: +1 left, -1 right, 0 collinear (exact sign).
+int orientation(const Vector2& a, const Vector2& b, const Vector2& c) {
+  const double v = cross(b - a, c - a);
+  return (v > 0.0) - (v < 0.0);
+}
+
+bool onSegment(const Vector2& a, const Vector2& b, const Vector2& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+
+// True when closed segments ab and cd share at least one point.
+bool segmentsTouch(const Vector2& a, const Vector2& b, const Vector2& c, const Vector2& d) {
+  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
+  const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
+  if (o1 != o2 && o3 != o4) return true;
+  if (o1 == 0 && onSegment(a, b, c)) return true;
+  if (o2 == 0 && onSegment(a, b, d)) return true;
+  if (o3 == 0 && onSegment(c, d, a)) return true;
+  if (o4 == 0 && onSegment(c, d, b)) return true;
+  return false;
+}
+
+}  // namespace
+
+double signedArea(std::span<const Vector2> polygon) {
+  const std::size_t n = polygon.size();
+  if (n < 3) return 0.0;
+  double twice = 0.0;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) twice += cross(polygon[j], polygon[i]);
+  return 0.5 * twice;
+}
+
+bool isSimplePolygon(std::span<const Vector2> polygon) {
+  const std::size_t n = polygon.size();
+  if (n < 3) return false;
+  for (const Vector2& p : polygon)
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[(i + 1) % n];
+    if (a == b) return false;  // degenerate edge
+    const double minX = std::min(a.x(), b.x()), maxX = std::max(a.x(), b.x());
+    const double minY = std::min(a.y(), b.y()), maxY = std::max(a.y(), b.y());
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Vector2& c = polygon[j];
+      const Vector2& d = polygon[(j + 1) % n];
+      // Bounding-box rejection first: most pairs of a boundary's edges are far apart.
+      if (std::max(c.x(), d.x()) < minX || std::min(c.x(), d.x()) > maxX || std::max(c.y(), d.y()) < minY ||
+          std::min(c.y(), d.y()) > maxY)
+        continue;
+      const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
+      if (adjacent) {
+        // Adjacent edges share one vertex; they must not overlap beyond it (collinear fold-back).
+        const Vector2& shared = (j == i + 1) ? b : a;
+        const Vector2& other1 = (j == i + 1) ? a : b;
+        const Vector2& other2 = (j == i + 1) ? d : c;
+        if (orientation(other1, shared, other2) == 0 && (other1 - shared).dot(other2 - shared) > 0.0) return false;
+        continue;
+      }
+      if (segmentsTouch(a, b, c, d)) return false;
+    }
+  }
+  return true;
+}
+
+bool containsPoint(std::span<const Vector2> polygon, const Vector2& p) {
+  bool inside = false;
+  const std::size_t n = polygon.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[j];
+    if ((a.y() <= p.y()) != (b.y() <= p.y())) {
+      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (p.x() < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+Polygon regularPolygon(double radius, int sides) {
+  ARPLACE_REQUIRE(sides >= 3, "a regular polygon needs at least 3 sides");
+  ARPLACE_REQUIRE(radius > 0.0 && std::isfinite(radius), "radius must be positive and finite");
+  Polygon out;
+  out.reserve(static_cast<std::size_t>(sides));
+  const double step = 2.0 * kPi / sides;
+  const double start = -kPi / 2.0 - step / 2.0;
+  for (int i = 0; i < sides; ++i) {
+    const double a = start + step * i;
+    out.emplace_back(radius * std::cos(a), radius * std::sin(a));
+  }
+  return out;
+}
+
+Polygon centredRectangle(double length, double width) {
+  ARPLACE_REQUIRE(length > 0.0 && width > 0.0, "rectangle sides must be positive");
+  const double l = length / 2.0, w = width / 2.0;
+  return {{-l, -w}, {l, -w}, {l, w}, {-l, w}};
+}
+
+Polygon mirrorAcrossXAxis(std::span<const Vector2> polygon) {
+  Polygon out(polygon.rbegin(), polygon.rend());
+  for (Vector2& p : out) p.y() = -p.y();
+  return out;
+}
+
+}  // namespace arplace

@@ -1,0 +1,143 @@
+#include "arplace/place/edge_arplace.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/geometry/pose.hpp"
+#include "arplace/grid/resample.hpp"
+#include "arplace/place/sampling.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace arplace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// L with L L^T = cov for a PSD 3x3 matrix, without heap allocation.
+Matrix3 psdFactor(const Matrix3& cov) {
+  Eigen::LLT<Matrix3> llt(cov);
+  if (llt.info() == Eigen::Success) return llt.matrixL();
+  Eigen::SelfAdjointEigenSolver<Matrix3> solver(cov);
+  return solver.eigenvectors() * solver.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+}  // namespace
+
+const Grid& EdgeArplace::compute(const EdgeProblem& problem, EdgeTimings* timings) {
+  ARPLACE_REQUIRE(problem.model != nullptr, "an edge problem needs a model");
+  ARPLACE_REQUIRE(problem.samples >= 1, "at least one object sample");
+  ARPLACE_REQUIRE(problem.resolution > 0.0, "positive resolution");
+  const GeneralizedSuccessModel& model = *problem.model;
+  EdgeTimings local;
+  EdgeTimings& t = timings ? *timings : local;
+  t = EdgeTimings{};
+
+  // Left arm from a right-arm model (or vice versa): solve the mirrored problem, mirror the grid
+  // back (dissertation 5.4). Mirroring across the RFS x-axis maps dy -> -dy and dpsi -> -dpsi.
+  const double sign = problem.mirror ? -1.0 : 1.0;
+  const Eigen::DiagonalMatrix<double, 3> m3(1.0, sign, sign);
+  const Eigen::DiagonalMatrix<double, 2> m2(1.0, sign);
+  const Matrix3 objectCov = m3 * problem.object.covariance * m3;
+  const double meanDpsi = sign * problem.object.dpsi;
+
+  // 3. The robot localisation kernel, in the edge's axes (built first: its reach sizes the grid).
+  auto start = Clock::now();
+  // The kernel depends only on the localisation, the resolution and the mirroring; repeated queries
+  // (the steady state of least-commitment planning) reuse it instead of rebuilding it.
+  const bool sameKernel = kernelValid_ && kernelResolution_ == problem.resolution && kernelSign_ == sign &&
+                          kernelCovariance_ == problem.robot.covariance &&
+                          kernelOffsets_ == problem.robot.particleOffsets &&
+                          kernelWeights_ == problem.robot.particleWeights;
+  if (!sameKernel) {
+    if (problem.robot.useParticles()) {
+      std::vector<Vector2> offsets = problem.robot.particleOffsets;
+      for (Vector2& o : offsets) o.y() *= sign;
+      kernel_ = particleKernel(offsets, problem.robot.particleWeights, problem.resolution);
+    } else {
+      kernel_ = gaussianKernel(m2 * problem.robot.covariance * m2, problem.resolution);
+    }
+    kernelValid_ = true;
+    kernelResolution_ = problem.resolution;
+    kernelSign_ = sign;
+    kernelCovariance_ = problem.robot.covariance;
+    kernelOffsets_ = problem.robot.particleOffsets;
+    kernelWeights_ = problem.robot.particleWeights;
+  }
+  t.kernel = msSince(start);
+
+  // 1. Sample object poses and reconstruct a boundary for each (4.2.2.2).
+  start = Clock::now();
+  const int n = problem.samples;
+  if (static_cast<int>(boundaries_.size()) < n) boundaries_.resize(static_cast<std::size_t>(n));
+  Matrix3 yawFree = objectCov;
+  if (!problem.object.yawKnown) {
+    yawFree.row(2).setZero();
+    yawFree.col(2).setZero();
+  }
+  const Matrix3 factor = psdFactor(yawFree);
+  const Vector3 mean(problem.object.dx, 0.0, meanDpsi);
+  Random rng(problem.seed);
+  validCount_ = 0;
+  double minX = std::numeric_limits<double>::infinity(), maxX = -minX, maxAbsY = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Vector3 z(rng.normal(), rng.normal(), rng.normal());
+    Vector3 s = mean + factor * z;
+    const double u = rng.uniform();  // drawn always, so the stream does not depend on yawKnown
+    if (!problem.object.yawKnown) s.z() = kPi - 2.0 * kPi * u;  // uniform over (-pi, pi]
+    Polygon& poly = boundaries_[static_cast<std::size_t>(validCount_)];
+    if (!model.reconstruct(s.x(), s.z(), poly, ws_)) continue;
+    for (Vector2& v : poly) {
+      v.y() += s.y();  // the sample's RFS is the mean's shifted along the edge by its dy
+      minX = std::min(minX, v.x());
+      maxX = std::max(maxX, v.x());
+      maxAbsY = std::max(maxAbsY, std::abs(v.y()));
+    }
+    ++validCount_;
+  }
+  t.reconstruct = msSince(start);
+
+  if (validCount_ == 0) {
+    coverage_.reset(GridGeometry{Vector2::Zero(), problem.resolution, 0, 0});
+    conditioned_.reset(coverage_.geometry());
+    return conditioned_;
+  }
+
+  // 2. Count, per cell, the boundaries that contain its centre; divide by N (all samples: a sample
+  // without boundary is a failure everywhere).
+  start = Clock::now();
+  const double r = problem.resolution;
+  const double marginX = (kernel_.radiusX + 1) * r, marginY = (kernel_.radiusY + 1) * r;
+  const double halfY = maxAbsY + marginY;  // symmetric about dy = 0 so that mirroring is exact
+  const GridGeometry geometry = GridGeometry::covering(minX - marginX, -halfY, maxX + marginX, halfY, r);
+  counter_.reset(geometry);
+  for (int i = 0; i < validCount_; ++i) counter_.addPolygon(boundaries_[static_cast<std::size_t>(i)]);
+  counter_.writeTo(coverage_, 1.0f / static_cast<float>(n));
+  t.sum = msSince(start);
+
+  // 4. Condition with the localisation uncertainty (4.2.2.3).
+  start = Clock::now();
+  convolve(coverage_, kernel_, conditioned_, scratch_);
+  if (problem.mirror) {
+    mirrorGridY(conditioned_, mirrored_);
+    std::swap(conditioned_, mirrored_);
+    mirrorGridY(coverage_, mirrored_);
+    std::swap(coverage_, mirrored_);
+    for (int i = 0; i < validCount_; ++i) {
+      Polygon& poly = boundaries_[static_cast<std::size_t>(i)];
+      std::reverse(poly.begin(), poly.end());
+      for (Vector2& v : poly) v.y() = -v.y();
+    }
+  }
+  t.condition = msSince(start);
+  return conditioned_;
+}
+
+}  // namespace arplace

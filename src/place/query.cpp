@@ -1,0 +1,156 @@
+#include "arplace/place/query.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/geometry/covariance.hpp"
+#include "arplace/grid/resample.hpp"
+#include "arplace/place/sampling.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace arplace {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+Arm opposite(Arm arm) { return arm == Arm::Right ? Arm::Left : Arm::Right; }
+
+}  // namespace
+
+RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw) {
+  RfsLocalization out;
+  // The robot's yaw uncertainty is not part of the conditioning: like the dissertation (4.2.2.3),
+  // only the position of the base is uncertain; the base always faces the edge when it grasps.
+  out.covariance = rotateCovarianceIntoFrame(Matrix2(robot.covariance.topLeftCorner<2, 2>()), rfsYaw);
+  if (!robot.particles.empty()) {
+    const Pose2 axes{0.0, 0.0, rfsYaw};
+    out.particleOffsets.reserve(robot.particles.size());
+    out.particleWeights.reserve(robot.particles.size());
+    for (const Particle& p : robot.particles) {
+      out.particleOffsets.push_back(axes.inverseTransformPoint(p.position - robot.pose.translation()));
+      out.particleWeights.push_back(p.weight);
+    }
+  }
+  return out;
+}
+
+ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
+                                   const GridGeometry& world, const QueryOptions& options) {
+  const auto overallStart = Clock::now();
+  const Table* table = scene.findTable(object.table);
+  if (table == nullptr)
+    throw InvalidInput("scene", "objects." + object.name + ".on", "unknown table '" + object.table + "'");
+
+  ObjectArplace out;
+  out.probability.reset(world, 0.0f);
+  out.label.assign(world.cellCount(), -1);
+  for (const char* step : {"reconstruct", "sum", "kernel", "condition", "resample", "merge"}) out.timingMs[step] = 0.0;
+
+  // Best type contribution so far per cell, to label the weighted sum with its dominant source.
+  std::vector<float> bestContribution(world.cellCount(), 0.0f);
+  Grid typeGrid(world), edgeWorld(world);
+  std::vector<std::int16_t> typeLabel(world.cellCount(), -1);
+  EdgeArplace engine;
+
+  for (const auto& [type, typeProbability] : object.types) {
+    if (typeProbability <= 0.0) continue;
+    const std::vector<std::string>& grasps = catalog.graspsOf(type);
+    if (grasps.empty())
+      throw InvalidInput("scene", "objects." + object.name + ".types." + type, "type unknown to the model catalog");
+    typeGrid.fill(0.0f);
+    std::fill(typeLabel.begin(), typeLabel.end(), std::int16_t{-1});
+    for (const std::string& grasp : grasps) {
+      for (const Arm arm : scene.task.arms) {
+        const GeneralizedSuccessModel* model = catalog.find(grasp, arm);
+        bool mirror = false;
+        if (model == nullptr) {
+          model = catalog.find(grasp, opposite(arm));
+          mirror = true;
+        }
+        if (model == nullptr)
+          throw InvalidInput("catalog", "grasps." + grasp, "no model for either arm");
+        for (int e = 0; e < table->edgeCount(); ++e) {
+          const TableEdge edge = tableEdge(*table, e);
+          EdgeProblem problem;
+          problem.model = model;
+          problem.mirror = mirror;
+          problem.object = objectInEdgeFrame(edge, object.position, object.yaw, object.covariance);
+          problem.robot = localizationInEdgeAxes(scene.robot, problem.object.rfs.frame.yaw);
+          problem.samples = scene.samples.objectSamples;
+          problem.resolution = world.resolution;
+          // Same stream for both arms: the left-arm ARPlace of a mirrored object is then exactly the
+          // mirror image of the right-arm one.
+          std::ostringstream label;
+          label << object.name << '/' << grasp << '/' << table->name << '/' << e;
+          problem.seed = deriveSeed(scene.samples.seed, label.str());
+
+          EdgeTimings t;
+          const Grid& rfsGrid = engine.compute(problem, &t);
+          out.timingMs["reconstruct"] += t.reconstruct;
+          out.timingMs["sum"] += t.sum;
+          out.timingMs["kernel"] += t.kernel;
+          out.timingMs["condition"] += t.condition;
+          ++out.edgesComputed;
+          if (engine.validBoundaryCount() == 0) continue;
+
+          auto start = Clock::now();
+          resampleInto(rfsGrid, problem.object.rfs.frame, edgeWorld);
+          out.timingMs["resample"] += msSince(start);
+
+          start = Clock::now();
+          ArplaceSource source{type, grasp, arm, table->name, e, problem.object.rfs.frame.yaw};
+          out.sources.push_back(source);
+          const auto sourceIndex = static_cast<std::int16_t>(out.sources.size() - 1);
+          maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex);
+          if (options.keepLayers) {
+            std::ostringstream name;
+            name << type << '_' << grasp << '_' << toString(arm) << "_edge" << e;
+            out.layers.push_back({name.str(), edgeWorld});
+          }
+          out.timingMs["merge"] += msSince(start);
+        }
+      }
+    }
+    // Weighted sum over types (dissertation 5.7, eq. 5.5).
+    const auto start = Clock::now();
+    addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability));
+    const std::span<const float> v = typeGrid.data();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const float c = static_cast<float>(typeProbability) * v[i];
+      if (c > bestContribution[i]) {
+        bestContribution[i] = c;
+        out.label[i] = typeLabel[i];
+      }
+    }
+    if (options.keepLayers) out.layers.push_back({"type_" + type, typeGrid});
+    out.timingMs["merge"] += msSince(start);
+  }
+  // Guard against float round-off of the weighted sum.
+  for (float& p : out.probability.data()) p = std::min(p, 1.0f);
+  out.timingMs["overall"] = msSince(overallStart);
+  return out;
+}
+
+BestPlace bestPlace(const ObjectArplace& arplace) {
+  BestPlace best;
+  const CellValue cell = argmax(arplace.probability);
+  if (!cell.valid() || cell.value <= 0.0f) return best;
+  const Vector2 c = arplace.probability.geometry().cellCentre(cell.ix, cell.iy);
+  best.found = true;
+  best.x = c.x();
+  best.y = c.y();
+  best.p = cell.value;
+  const std::int16_t label = arplace.label[arplace.probability.geometry().linearIndex(cell.ix, cell.iy)];
+  if (label >= 0) {
+    best.source = arplace.sources[static_cast<std::size_t>(label)];
+    best.yaw = best.source.yaw;
+  }
+  return best;
+}
+
+}  // namespace arplace

@@ -1,0 +1,172 @@
+// The command-line contract of DESIGN.md §6, on the real `arplace` program: exit codes, one-line
+// errors naming file and field, outputs, nothing half-written.
+#include "arplace/io/grid_json.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+const std::string kCli = ARPLACE_CLI;
+const fs::path kSource = ARPLACE_SOURCE_DIR;
+
+Run run(const std::string& args) {
+  const fs::path errFile = fs::temp_directory_path() / ("arplace_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd = kCli + " " + args + " 2>" + errFile.string();
+  Run r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(errFile);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(errFile);
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (kCli.empty()) GTEST_SKIP() << "built without the arplace program";
+    dir_ = fs::temp_directory_path() / ("arplace_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A private copy of the shipped scene and models that each test may break.
+    fs::copy(kSource / "models", dir_ / "models", fs::copy_options::recursive);
+    fs::create_directories(dir_ / "scenes");
+    fs::copy(kSource / "scenes" / "kitchen.scene.yaml", dir_ / "scenes" / "kitchen.scene.yaml");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string scene() const { return (dir_ / "scenes" / "kitchen.scene.yaml").string(); }
+  void replaceInScene(const std::string& from, const std::string& to) {
+    std::string text = slurp(scene());
+    const auto pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    text.replace(pos, from.size(), to);
+    std::ofstream(scene()) << text;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpExitsZeroForTheProgramAndEverySubcommand) {
+  for (const char* args : {"--help", "query --help", "bench --help"}) {
+    const Run r = run(args);
+    EXPECT_EQ(r.code, 0) << args;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << args << ": " << r.out;
+  }
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("query").code, 2);
+  EXPECT_EQ(run("query " + scene() + " --no-such-flag").code, 2);
+}
+
+TEST_F(Cli, QueryWritesJsonGridAndPicture) {
+  const fs::path json = dir_ / "r.json", grid = dir_ / "g.json", png = dir_ / "p.png";
+  const Run r = run("query " + scene() + " --object cup1 --json " + json.string() + " --grid " + grid.string() +
+                    " --png " + png.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  for (const char* k : {"x", "y", "yaw", "p", "utility", "arm", "edge", "grasp", "scheme"})
+    EXPECT_TRUE(j["best"].contains(k)) << k;
+  EXPECT_TRUE(j["best"]["found"].get<bool>());
+  EXPECT_GT(j["best"]["p"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["p_max"].get<double>(), j["best"]["p"].get<double>());  // w_time = w_energy = 0
+  EXPECT_TRUE(j["diagnosis"].is_string());
+  EXPECT_TRUE(j["timing_ms"].contains("overall"));
+  const arplace::Grid g = arplace::io::gridFromJson(slurp(grid), grid.string());
+  // The grid's maximum is the reported p_max, at the reported best cell.
+  const arplace::CellValue best = arplace::argmax(g);
+  EXPECT_NEAR(best.value, j["p_max"].get<double>(), 1e-6);
+  const arplace::Vector2 c = g.geometry().cellCentre(best.ix, best.iy);
+  EXPECT_NEAR(c.x(), j["best"]["x"].get<double>(), 1e-9);
+  EXPECT_NEAR(c.y(), j["best"]["y"].get<double>(), 1e-9);
+  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+}
+
+TEST_F(Cli, JsonToStdout) {
+  const Run r = run("query " + scene() + " --object cup1 --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NO_THROW((void)nlohmann::json::parse(r.out));
+}
+
+TEST_F(Cli, MissingSceneFileExitsTwoNamingTheFile) {
+  const Run r = run("query " + (dir_ / "nope.scene.yaml").string() + " --object cup1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("nope.scene.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST_F(Cli, BadSceneFieldExitsTwoNamingFileAndFieldAndWritesNothing) {
+  replaceInScene("resolution: 0.05", "resolution: -0.05");
+  const fs::path json = dir_ / "r.json";
+  const Run r = run("query " + scene() + " --object cup1 --json " + json.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("kitchen.scene.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("grid.resolution"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(json));
+}
+
+TEST_F(Cli, UnknownObjectExitsTwo) {
+  const Run r = run("query " + scene() + " --object teapot");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("teapot"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BrokenModelExitsThreeNamingTheModelFile) {
+  std::ofstream(dir_ / "models" / "side_right.gsm.json") << "{\"format\": \"arplace-gsm\", \"version\": 2}";
+  const Run r = run("query " + scene() + " --object cup1");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("side_right.gsm.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("version"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
+  const fs::path json = dir_ / "b.json";
+  const Run r = run("bench --runs 3 --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  int overall = 0;
+  for (const auto& row : j["rows"]) {
+    for (const char* k : {"case", "step", "resolution", "samples", "median_ms", "p90_ms"}) EXPECT_TRUE(row.contains(k));
+    if (row["step"] == "overall") {
+      ++overall;
+      EXPECT_TRUE(row.contains("naive_median_ms"));
+      EXPECT_GT(row["speedup_vs_naive"].get<double>(), 1.0);
+    }
+  }
+  EXPECT_EQ(overall, 2);  // 5 cm and 2.5 cm
+}
+
+}  // namespace

@@ -1,0 +1,197 @@
+#include "arplace/geometry/polygon.hpp"
+
+#include "arplace/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace arplace {
+namespace {
+
+const Polygon kUnitSquare{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+// An L shape (concave at (1, 1)), counter-clockwise, area 3.
+const Polygon kLShape{{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+
+Polygon reversed(const Polygon& p) { return Polygon(p.rbegin(), p.rend()); }
+
+TEST(SignedArea, SignFollowsOrientation) {
+  EXPECT_DOUBLE_EQ(signedArea(kUnitSquare), 1.0);
+  EXPECT_DOUBLE_EQ(signedArea(reversed(kUnitSquare)), -1.0);
+  EXPECT_DOUBLE_EQ(signedArea(kLShape), 3.0);
+  const Polygon triangle{{0, 0}, {4, 0}, {0, 3}};
+  EXPECT_DOUBLE_EQ(signedArea(triangle), 6.0);
+  EXPECT_DOUBLE_EQ(signedArea(Polygon{}), 0.0);
+  EXPECT_DOUBLE_EQ(signedArea(Polygon{{0, 0}, {1, 1}}), 0.0);
+}
+
+TEST(SignedArea, TranslationInvariant) {
+  Polygon shifted = kLShape;
+  for (Vector2& v : shifted) v += Vector2(1000.0, -250.0);
+  EXPECT_NEAR(signedArea(shifted), 3.0, 1e-9);
+}
+
+TEST(IsSimplePolygon, ConvexAndConcave) {
+  EXPECT_TRUE(isSimplePolygon(kUnitSquare));
+  EXPECT_TRUE(isSimplePolygon(reversed(kUnitSquare)));  // orientation does not matter
+  EXPECT_TRUE(isSimplePolygon(kLShape));
+  EXPECT_TRUE(isSimplePolygon(Polygon{{0, 0}, {1, 0}, {0, 1}}));
+  EXPECT_TRUE(isSimplePolygon(regularPolygon(1.0, 20)));
+  // A star (strongly concave).
+  Polygon star;
+  for (int i = 0; i < 10; ++i) {
+    const double r = i % 2 == 0 ? 1.0 : 0.4, a = kPi * i / 5.0;
+    star.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  EXPECT_TRUE(isSimplePolygon(star));
+}
+
+TEST(IsSimplePolygon, TooFewVertices) {
+  EXPECT_FALSE(isSimplePolygon(Polygon{}));
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 0}}));
+}
+
+TEST(IsSimplePolygon, SelfIntersectingBowTie) {
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 1}, {1, 0}, {0, 1}}));
+}
+
+TEST(IsSimplePolygon, TouchingVertex) {
+  // Two triangles meeting in one vertex (1, 1), traced as one boundary.
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 1}, {2, 0}, {2, 2}, {1, 1}, {0, 2}}));
+  // A vertex lying on a non-adjacent edge (T-junction).
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {2, 0}, {2, 2}, {1, 0}, {0, 2}}));
+}
+
+TEST(IsSimplePolygon, CollinearFoldBack) {
+  // The boundary runs along x to (2, 0) and folds back to (1, 0) along the same line.
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {2, 0}, {1, 0}, {0, 1}}));
+  // A degenerate triangle on one line.
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 0}, {2, 0}}));
+  // But a straight-through collinear vertex is fine.
+  EXPECT_TRUE(isSimplePolygon(Polygon{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}}));
+}
+
+TEST(IsSimplePolygon, DuplicateVertex) {
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 0}, {1, 0}, {1, 1}, {0, 1}}));
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}}));  // closed explicitly
+}
+
+TEST(IsSimplePolygon, NonFinite) {
+  Polygon p = kUnitSquare;
+  p[2].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(isSimplePolygon(p));
+  p[2].x() = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(isSimplePolygon(p));
+}
+
+TEST(IsSimplePolygon, RandomPerturbationOfRegularPolygonStaysSimple) {
+  // Radial perturbations of a star-shaped polygon keep it simple; swapping two far vertices breaks it.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> r(0.5, 1.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    Polygon p;
+    for (int i = 0; i < 20; ++i) {
+      const double a = 2.0 * kPi * i / 20.0, rad = r(rng);
+      p.emplace_back(rad * std::cos(a), rad * std::sin(a));
+    }
+    EXPECT_TRUE(isSimplePolygon(p));
+    EXPECT_GT(signedArea(p), 0.0);
+    std::swap(p[3], p[13]);
+    EXPECT_FALSE(isSimplePolygon(p));
+  }
+}
+
+TEST(ContainsPoint, ConvexAndConcave) {
+  EXPECT_TRUE(containsPoint(kUnitSquare, {0.5, 0.5}));
+  EXPECT_FALSE(containsPoint(kUnitSquare, {1.5, 0.5}));
+  EXPECT_FALSE(containsPoint(kUnitSquare, {-0.1, 0.5}));
+  EXPECT_FALSE(containsPoint(kUnitSquare, {0.5, 1.0001}));
+  EXPECT_TRUE(containsPoint(reversed(kUnitSquare), {0.5, 0.5}));
+  EXPECT_TRUE(containsPoint(kLShape, {0.5, 1.5}));
+  EXPECT_TRUE(containsPoint(kLShape, {1.5, 0.5}));
+  EXPECT_FALSE(containsPoint(kLShape, {1.5, 1.5}));  // the notch
+  EXPECT_FALSE(containsPoint(Polygon{}, {0.0, 0.0}));
+}
+
+TEST(ContainsPoint, HorizontalEdgesAndVertexRays) {
+  // Rays through vertices and along horizontal edges must not double count.
+  const Polygon diamond{{0, -1}, {1, 0}, {0, 1}, {-1, 0}};
+  EXPECT_TRUE(containsPoint(diamond, {0.0, 0.0}));
+  EXPECT_TRUE(containsPoint(diamond, {-0.5, 0.0}));
+  EXPECT_FALSE(containsPoint(diamond, {-1.5, 0.0}));
+  EXPECT_FALSE(containsPoint(diamond, {1.5, 0.0}));
+  EXPECT_TRUE(containsPoint(kLShape, {0.5, 1.0}));  // ray along the notch's floor
+  EXPECT_FALSE(containsPoint(kLShape, {1.5, 1.0 + 1e-9}));
+}
+
+TEST(ContainsPoint, AgreesWithAreaMonteCarlo) {
+  // The fraction of uniform points inside the L shape in [0, 2]^2 is 3/4.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 2.0);
+  int inside = 0;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) inside += containsPoint(kLShape, {u(rng), u(rng)}) ? 1 : 0;
+  EXPECT_NEAR(static_cast<double>(inside) / n, 0.75, 0.01);  // 4.6 standard errors
+}
+
+TEST(RegularPolygon, EdgeZeroHorizontalAtTheBottom) {
+  for (int sides : {3, 4, 5, 6, 11, 32}) {
+    const Polygon p = regularPolygon(0.5, sides);
+    ASSERT_EQ(p.size(), static_cast<std::size_t>(sides));
+    EXPECT_NEAR(p[0].y(), p[1].y(), 1e-12) << sides;
+    EXPECT_LT(p[0].x(), p[1].x()) << sides;  // runs along +x, CCW
+    double minY = p[0].y();
+    for (const Vector2& v : p) {
+      EXPECT_NEAR(v.norm(), 0.5, 1e-12);
+      minY = std::min(minY, v.y());
+    }
+    EXPECT_NEAR(p[0].y(), minY, 1e-12) << sides;
+    EXPECT_NEAR(p[0].y(), -0.5 * std::cos(kPi / sides), 1e-12);
+    EXPECT_NEAR(p[0].x(), -p[1].x(), 1e-12);  // symmetric about the y-axis
+    EXPECT_GT(signedArea(p), 0.0);
+    EXPECT_NEAR(signedArea(p), 0.5 * sides * 0.25 * std::sin(2.0 * kPi / sides), 1e-12);
+    EXPECT_TRUE(isSimplePolygon(p));
+  }
+}
+
+TEST(RegularPolygon, RejectsBadArguments) {
+  EXPECT_THROW(regularPolygon(1.0, 2), PreconditionError);
+  EXPECT_THROW(regularPolygon(0.0, 5), PreconditionError);
+  EXPECT_THROW(regularPolygon(-1.0, 5), PreconditionError);
+  EXPECT_THROW(regularPolygon(std::numeric_limits<double>::quiet_NaN(), 5), PreconditionError);
+}
+
+TEST(CentredRectangle, CornersAndOrientation) {
+  const Polygon r = centredRectangle(1.2, 0.8);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_TRUE(r[0].isApprox(Vector2(-0.6, -0.4)));
+  EXPECT_TRUE(r[1].isApprox(Vector2(0.6, -0.4)));
+  EXPECT_TRUE(r[2].isApprox(Vector2(0.6, 0.4)));
+  EXPECT_TRUE(r[3].isApprox(Vector2(-0.6, 0.4)));
+  EXPECT_NEAR(signedArea(r), 0.96, 1e-12);
+  EXPECT_THROW(centredRectangle(0.0, 1.0), PreconditionError);
+  EXPECT_THROW(centredRectangle(1.0, -1.0), PreconditionError);
+}
+
+TEST(MirrorAcrossXAxis, KeepsCounterClockwiseAndArea) {
+  const Polygon m = mirrorAcrossXAxis(kLShape);
+  ASSERT_EQ(m.size(), kLShape.size());
+  EXPECT_DOUBLE_EQ(signedArea(m), signedArea(kLShape));
+  EXPECT_TRUE(isSimplePolygon(m));
+  // Every mirrored vertex is present, the notch is now at (1.5, -1.5).
+  for (const Vector2& v : kLShape) {
+    bool found = false;
+    for (const Vector2& w : m) found = found || (w - Vector2(v.x(), -v.y())).norm() < 1e-15;
+    EXPECT_TRUE(found);
+  }
+  EXPECT_TRUE(containsPoint(m, {0.5, -1.5}));
+  EXPECT_FALSE(containsPoint(m, {1.5, -1.5}));
+  // Mirroring twice gives back the polygon.
+  EXPECT_EQ(mirrorAcrossXAxis(m), kLShape);
+  EXPECT_TRUE(mirrorAcrossXAxis(Polygon{}).empty());
+}
+
+}  // namespace
+}  // namespace arplace
