@@ -33,10 +33,13 @@ struct GridGeometry {
   std::size_t linearIndex(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(width) + static_cast<std::size_t>(ix); }
   /// Upper-right corner of the last cell [m].
   Vector2 upperCorner() const;
+  /// Same width and height, and resolution and origin equal within 1e-9 cells (round-off).
   bool operator==(const GridGeometry& other) const;
 
   /// The smallest grid of cells of `resolution` whose lattice contains the origin (0, 0) as a cell
-  /// corner and which covers [xmin, xmax] x [ymin, ymax].
+  /// corner and which covers [xmin, xmax] x [ymin, ymax]: origin = floor(min / r) * r, size
+  /// ceil(max / r) - floor(min / r) cells (at least 1), where a bound within 1e-9 cells of a lattice
+  /// line counts as on it (so [0, 2] at 0.05 m is 40 cells, not 41).
   /// @throws PreconditionError for a non-positive resolution or an empty or non-finite box
   static GridGeometry covering(double xmin, double ymin, double xmax, double ymax, double resolution);
 };
@@ -45,6 +48,7 @@ struct GridGeometry {
 class Grid {
  public:
   Grid() = default;
+  /// @throws PreconditionError for a negative size or a non-positive or non-finite resolution
   explicit Grid(const GridGeometry& geometry, float value = 0.0f);
 
   const GridGeometry& geometry() const { return geometry_; }
@@ -89,7 +93,8 @@ void addScaledInto(Grid& acc, const Grid& other, float weight);
 void maskInto(Grid& acc, const Grid& mask);
 /// Sum of all cells.
 double sum(const Grid& grid);
-/// Largest |a - b| over all cells. @throws PreconditionError if the geometries differ.
+/// Largest |a - b| over all cells; equal values (also equal infinities) and cells NaN in both count
+/// as 0, a cell NaN in only one as infinity. @throws PreconditionError if the geometries differ.
 double maxAbsDifference(const Grid& a, const Grid& b);
 
 }  // namespace arplace

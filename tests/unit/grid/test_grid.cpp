@@ -1,0 +1,206 @@
+#include "arplace/grid/grid.hpp"
+
+#include "arplace/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace arplace {
+namespace {
+
+GridGeometry makeGeometry(double ox, double oy, double r, int w, int h) {
+  GridGeometry g;
+  g.origin = Vector2(ox, oy);
+  g.resolution = r;
+  g.width = w;
+  g.height = h;
+  return g;
+}
+
+TEST(GridGeometry, CellCentreAndCellOfAreConsistent) {
+  const GridGeometry g = makeGeometry(-1.0, 0.5, 0.1, 20, 10);
+  EXPECT_NEAR(g.cellCentre(0, 0).x(), -0.95, 1e-12);
+  EXPECT_NEAR(g.cellCentre(0, 0).y(), 0.55, 1e-12);
+  EXPECT_NEAR(g.cellCentre(19, 9).x(), 0.95, 1e-12);
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix) {
+      const auto c = g.cellOf(g.cellCentre(ix, iy));
+      ASSERT_TRUE(c.has_value());
+      EXPECT_EQ((*c)(0), ix);
+      EXPECT_EQ((*c)(1), iy);
+    }
+  EXPECT_EQ(g.linearIndex(3, 2), 2u * 20u + 3u);
+  EXPECT_EQ(g.cellCount(), 200u);
+  EXPECT_NEAR(g.upperCorner().x(), 1.0, 1e-12);
+  EXPECT_NEAR(g.upperCorner().y(), 1.5, 1e-12);
+}
+
+TEST(GridGeometry, CellOfIsHalfOpenAndRejectsOutside) {
+  const GridGeometry g = makeGeometry(0.0, 0.0, 0.5, 4, 2);
+  ASSERT_TRUE(g.cellOf(Vector2(0.0, 0.0)).has_value());  // lower corner belongs to cell (0, 0)
+  EXPECT_EQ((*g.cellOf(Vector2(0.5, 0.0)))(0), 1);        // a cell's lower edge belongs to it
+  EXPECT_FALSE(g.cellOf(Vector2(2.0, 0.1)).has_value());  // upper edge of the grid is outside
+  EXPECT_FALSE(g.cellOf(Vector2(-1e-12, 0.1)).has_value());
+  EXPECT_FALSE(g.cellOf(Vector2(0.1, 1.0)).has_value());
+  EXPECT_FALSE(g.cellOf(Vector2(std::nan(""), 0.1)).has_value());
+  EXPECT_FALSE(g.cellOf(Vector2(1e300, 0.1)).has_value());
+}
+
+TEST(GridGeometry, CoveringAlignsToTheOriginLattice) {
+  const GridGeometry g = GridGeometry::covering(0.0, 0.0, 2.0, 2.0, 0.05);
+  EXPECT_EQ(g.width, 40);  // 2.0 / 0.05 must not round up to 41
+  EXPECT_EQ(g.height, 40);
+  EXPECT_EQ(g.origin.x(), 0.0);
+
+  const GridGeometry h = GridGeometry::covering(-0.33, 0.3, 0.71, 0.9, 0.1);
+  EXPECT_NEAR(h.origin.x(), -0.4, 1e-12);
+  EXPECT_NEAR(h.origin.y(), 0.3, 1e-12);  // 0.3 / 0.1 = 2.9999999999999996 must floor to 3
+  EXPECT_EQ(h.width, 12);                 // [-0.4, 0.8)
+  EXPECT_EQ(h.height, 6);                 // [0.3, 0.9)
+  // (0, 0) is a lattice corner: the origin is an integer number of cells from it.
+  EXPECT_NEAR(h.origin.x() / 0.1, std::round(h.origin.x() / 0.1), 1e-9);
+
+  // The covered box is contained.
+  EXPECT_LE(h.origin.x(), -0.33);
+  EXPECT_GE(h.upperCorner().x(), 0.71);
+  EXPECT_LE(h.origin.y(), 0.3 + 1e-12);
+  EXPECT_GE(h.upperCorner().y(), 0.9 - 1e-12);
+
+  const GridGeometry point = GridGeometry::covering(0.3, 0.3, 0.3, 0.3, 0.1);
+  EXPECT_EQ(point.width, 1);
+  EXPECT_EQ(point.height, 1);
+}
+
+TEST(GridGeometry, CoveringRejectsBadArguments) {
+  EXPECT_THROW(GridGeometry::covering(0, 0, 1, 1, 0.0), PreconditionError);
+  EXPECT_THROW(GridGeometry::covering(0, 0, 1, 1, -0.1), PreconditionError);
+  EXPECT_THROW(GridGeometry::covering(1, 0, 0, 1, 0.1), PreconditionError);
+  EXPECT_THROW(GridGeometry::covering(0, 0, std::nan(""), 1, 0.1), PreconditionError);
+  EXPECT_THROW(GridGeometry::covering(0, 0, 1, std::numeric_limits<double>::infinity(), 0.1), PreconditionError);
+}
+
+TEST(GridGeometry, EqualityToleratesRoundOffOnly) {
+  GridGeometry a = makeGeometry(0.1, 0.2, 0.05, 3, 4);
+  GridGeometry b = a;
+  b.origin.x() += 1e-15;
+  EXPECT_TRUE(a == b);
+  b.origin.x() += 1e-6;
+  EXPECT_FALSE(a == b);
+  GridGeometry c = a;
+  c.width = 4;
+  EXPECT_FALSE(a == c);
+}
+
+TEST(Grid, ConstructFillReset) {
+  Grid g(makeGeometry(0, 0, 1, 3, 2), 1.5f);
+  EXPECT_EQ(g.data().size(), 6u);
+  for (float v : g.data()) EXPECT_EQ(v, 1.5f);
+  g.at(2, 1) = 7.0f;
+  EXPECT_EQ(g.data()[5], 7.0f);
+  g.fill(0.25f);
+  EXPECT_EQ(g.at(2, 1), 0.25f);
+  const float* before = g.data().data();
+  g.reset(makeGeometry(0, 0, 1, 2, 2), 3.0f);  // shrinking reuses the buffer
+  EXPECT_EQ(g.data().data(), before);
+  EXPECT_EQ(g.width(), 2);
+  for (float v : g.data()) EXPECT_EQ(v, 3.0f);
+  EXPECT_THROW(g.reset(makeGeometry(0, 0, 1, -1, 2)), PreconditionError);
+  EXPECT_THROW(g.reset(makeGeometry(0, 0, 0.0, 1, 2)), PreconditionError);
+}
+
+TEST(Grid, ArgmaxTiesGoToFirstRowMajorAndNanIsIgnored) {
+  Grid g(makeGeometry(0, 0, 1, 4, 3), 0.0f);
+  g.at(2, 1) = 5.0f;
+  g.at(1, 2) = 5.0f;
+  g.at(3, 0) = 4.0f;
+  g.at(0, 0) = std::nanf("");
+  CellValue m = argmax(g);
+  ASSERT_TRUE(m.valid());
+  EXPECT_EQ(m.ix, 2);
+  EXPECT_EQ(m.iy, 1);
+  EXPECT_EQ(m.value, 5.0f);
+
+  Grid allNan(makeGeometry(0, 0, 1, 2, 2), std::nanf(""));
+  EXPECT_FALSE(argmax(allNan).valid());
+  EXPECT_FALSE(argmax(Grid()).valid());
+
+  Grid minusInf(makeGeometry(0, 0, 1, 2, 2), -std::numeric_limits<float>::infinity());
+  m = argmax(minusInf);
+  ASSERT_TRUE(m.valid());
+  EXPECT_EQ(m.ix, 0);
+  EXPECT_EQ(m.iy, 0);
+}
+
+TEST(Grid, AlgebraPerCell) {
+  const GridGeometry geo = makeGeometry(0, 0, 0.5, 3, 2);
+  Grid a(geo), b(geo);
+  for (int i = 0; i < 6; ++i) {
+    a.data()[i] = static_cast<float>(i);
+    b.data()[i] = static_cast<float>(5 - i);
+  }
+  Grid m = a;
+  maxInto(m, b);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(m.data()[i], static_cast<float>(std::max(i, 5 - i)));
+
+  Grid l = a;
+  std::vector<std::int16_t> labels(6, 0);
+  maxIntoLabelled(l, labels, b, 7);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(l.data()[i], static_cast<float>(std::max(i, 5 - i)));
+    EXPECT_EQ(labels[i], (5 - i) > i ? 7 : 0) << i;
+  }
+
+  Grid p = a;
+  multiplyInto(p, b);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(p.data()[i], static_cast<float>(i * (5 - i)));
+
+  Grid s = a;
+  addScaledInto(s, b, 0.5f);
+  for (int i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(s.data()[i], static_cast<float>(i + 0.5 * (5 - i)));
+
+  Grid k = a;
+  Grid mask(geo, 1.0f);
+  mask.at(1, 0) = 0.0f;
+  mask.at(2, 1) = -3.0f;  // nonzero keeps
+  maskInto(k, mask);
+  EXPECT_EQ(k.at(1, 0), 0.0f);
+  EXPECT_EQ(k.at(2, 1), a.at(2, 1));
+  EXPECT_EQ(k.at(0, 1), a.at(0, 1));
+
+  EXPECT_DOUBLE_EQ(sum(a), 15.0);
+  EXPECT_DOUBLE_EQ(maxAbsDifference(a, b), 5.0);
+  EXPECT_DOUBLE_EQ(maxAbsDifference(a, a), 0.0);
+}
+
+TEST(Grid, AlgebraRequiresMatchingGeometry) {
+  Grid a(makeGeometry(0, 0, 0.5, 3, 2)), b(makeGeometry(0, 0, 0.5, 2, 3)), c(makeGeometry(0.5, 0, 0.5, 3, 2));
+  EXPECT_THROW(maxInto(a, b), PreconditionError);
+  EXPECT_THROW(maxInto(a, c), PreconditionError);
+  EXPECT_THROW(multiplyInto(a, b), PreconditionError);
+  EXPECT_THROW(addScaledInto(a, c, 1.0f), PreconditionError);
+  EXPECT_THROW(maskInto(a, b), PreconditionError);
+  EXPECT_THROW(maxAbsDifference(a, c), PreconditionError);
+  std::vector<std::int16_t> labels(6);
+  EXPECT_THROW(maxIntoLabelled(a, labels, b, 1), PreconditionError);
+  std::vector<std::int16_t> shortLabels(5);
+  Grid d = a;
+  EXPECT_THROW(maxIntoLabelled(a, shortLabels, d, 1), PreconditionError);
+}
+
+TEST(Grid, MaxAbsDifferenceTreatsNanAndInfinity) {
+  const GridGeometry geo = makeGeometry(0, 0, 1, 2, 1);
+  Grid a(geo, 0.0f), b(geo, 0.0f);
+  a.at(0, 0) = std::numeric_limits<float>::infinity();
+  b.at(0, 0) = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(maxAbsDifference(a, b), 0.0);
+  a.at(1, 0) = std::nanf("");
+  EXPECT_TRUE(std::isinf(maxAbsDifference(a, b)));
+  b.at(1, 0) = std::nanf("");
+  EXPECT_EQ(maxAbsDifference(a, b), 0.0);
+}
+
+}  // namespace
+}  // namespace arplace
