@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
@@ -200,7 +199,6 @@ TEST(DetectionToWorld, AgreesWithMonteCarloOnTheExactChain) {
 
   // Sampling error of a variance is sqrt(2/n) = 0.3 %; the rest of the 5 % is for the second-order
   // terms that first-order propagation leaves out (sigma_yaw = 0.3 rad).
-  std::cerr << "sample\n" << sample << "\npropagated\n" << propagated << "\n";
   for (int a = 0; a < 4; ++a) EXPECT_NEAR(sample(a, a), propagated(a, a), 0.05 * propagated(a, a)) << a;
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b) {
