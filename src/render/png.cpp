@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <string_view>
+#include <utility>
 
 namespace arplace::render {
 namespace {
@@ -54,7 +55,7 @@ constexpr double kHandleLength = 0.06;  // [m], beyond the object's rim
 constexpr double kBestMinSide = 7.0;    // [px]
 
 Colour mix(const Colour& a, const Colour& b, double t) {
-  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+  return {a.r * (1.0 - t) + b.r * t, a.g * (1.0 - t) + b.g * t, a.b * (1.0 - t) + b.b * t};  // exact at t = 0, 1
 }
 
 Colour diverging(double t, const Colour& high) {
@@ -218,14 +219,15 @@ std::string formatNumber(double v, int decimals) {
   return buf;
 }
 
-/// A 1-2-5 step near range / targetCount.
-double niceStep(double range, double targetCount) {
-  const double raw = range / targetCount;
+/// The largest 1-2-5 step that still puts at least `minCount` steps into `range`.
+double niceStep(double range, double minCount) {
+  const double raw = range / minCount;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * mag >= raw) return m * mag;
+  double step = mag;
+  for (const double m : {2.0, 5.0}) {
+    if (m * mag <= raw) step = m * mag;
   }
-  return 10.0 * mag;
+  return step;
 }
 
 int decimalsFor(double step) {
@@ -562,7 +564,26 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
   cairo_set_line_width(cr, 1.0);
   cairo_stroke(cr);
 
-  auto tick = [&](double t, const std::string& label) {
+  std::vector<std::pair<double, std::string>> ticks;  // (t, label)
+  std::string name = "p";
+  if (scale == ColorScale::Probability) {
+    for (int k = 0; k <= 5; ++k) ticks.emplace_back(k / 5.0, formatNumber(k / 5.0, 1));
+  } else {
+    name = "utility";
+    const double span = range.max - range.min;
+    if (range.anyFinite && span > 0.0) {
+      const double step = niceStep(span, 4.0);
+      const int decimals = decimalsFor(step);
+      for (double k = std::ceil(range.min / step - 1e-9); k * step <= range.max + 1e-9 * span; k += 1.0)
+        ticks.emplace_back((k * step - range.min) / span, formatNumber(k * step, decimals));
+    } else if (range.anyFinite) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4g", range.min);
+      ticks.emplace_back(0.5, buf);
+    }
+  }
+  double labelWidth = 0.0;
+  for (const auto& [t, label] : ticks) {
     const double y = yOf(t);
     cairo_move_to(cr, x + kBarWidth, y);
     cairo_line_to(cr, x + kBarWidth + 4.0, y);
@@ -570,26 +591,10 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
     drawText(cr, label, x + kBarWidth + 6.0, y + 4.0, kTickFont, Align::Left);
-  };
-  std::string name = "p";
-  if (scale == ColorScale::Probability) {
-    for (int k = 0; k <= 5; ++k) tick(k / 5.0, formatNumber(k / 5.0, 1));
-  } else {
-    name = "utility";
-    const double span = range.max - range.min;
-    if (range.anyFinite && span > 0.0) {
-      const double step = niceStep(span, 5.0);
-      const int decimals = std::max(0, decimalsFor(step));
-      for (double k = std::ceil(range.min / step - 1e-9); k * step <= range.max + 1e-9 * span; k += 1.0)
-        tick((k * step - range.min) / span, formatNumber(k * step, decimals));
-    } else if (range.anyFinite) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.4g", range.min);
-      tick(0.5, buf);
-    }
+    labelWidth = std::max(labelWidth, textWidth(cr, label, kTickFont, false));
   }
   cairo_save(cr);
-  cairo_translate(cr, x + kBarWidth + 58.0, top + height / 2.0);
+  cairo_translate(cr, std::min(x + kBarWidth + 6.0 + labelWidth + 14.0, layout.width - 6.0), top + height / 2.0);
   cairo_rotate(cr, -kPi / 2.0);
   drawText(cr, name, 0.0, 0.0, kAxisFont, Align::Centre);
   cairo_restore(cr);
