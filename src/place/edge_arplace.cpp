@@ -50,26 +50,12 @@ const Grid& EdgeArplace::compute(const EdgeProblem& problem, EdgeTimings* timing
 
   // 3. The robot localisation kernel, in the edge's axes (built first: its reach sizes the grid).
   auto start = Clock::now();
-  // The kernel depends only on the localisation, the resolution and the mirroring; repeated queries
-  // (the steady state of least-commitment planning) reuse it instead of rebuilding it.
-  const bool sameKernel = kernelValid_ && kernelResolution_ == problem.resolution && kernelSign_ == sign &&
-                          kernelCovariance_ == problem.robot.covariance &&
-                          kernelOffsets_ == problem.robot.particleOffsets &&
-                          kernelWeights_ == problem.robot.particleWeights;
-  if (!sameKernel) {
-    if (problem.robot.useParticles()) {
-      std::vector<Vector2> offsets = problem.robot.particleOffsets;
-      for (Vector2& o : offsets) o.y() *= sign;
-      kernel_ = particleKernel(offsets, problem.robot.particleWeights, problem.resolution);
-    } else {
-      kernel_ = gaussianKernel(m2 * problem.robot.covariance * m2, problem.resolution);
-    }
-    kernelValid_ = true;
-    kernelResolution_ = problem.resolution;
-    kernelSign_ = sign;
-    kernelCovariance_ = problem.robot.covariance;
-    kernelOffsets_ = problem.robot.particleOffsets;
-    kernelWeights_ = problem.robot.particleWeights;
+  if (problem.robot.useParticles()) {
+    mirroredOffsets_.assign(problem.robot.particleOffsets.begin(), problem.robot.particleOffsets.end());
+    for (Vector2& o : mirroredOffsets_) o.y() *= sign;
+    particleKernelInto(kernel_, mirroredOffsets_, problem.robot.particleWeights, problem.resolution);
+  } else {
+    gaussianKernelInto(kernel_, m2 * problem.robot.covariance * m2, problem.resolution);
   }
   t.kernel = msSince(start);
 

@@ -73,13 +73,7 @@ class EdgeArplace {
   Grid scratch_;
   Grid mirrored_;
   Kernel kernel_;
-  // What kernel_ was built from.
-  bool kernelValid_ = false;
-  double kernelResolution_ = 0.0;
-  double kernelSign_ = 1.0;
-  Matrix2 kernelCovariance_ = Matrix2::Zero();
-  std::vector<Vector2> kernelOffsets_;
-  std::vector<double> kernelWeights_;
+  std::vector<Vector2> mirroredOffsets_;
 };
 
 }  // namespace arplace
