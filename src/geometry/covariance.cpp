@@ -24,9 +24,9 @@ void checkCovariance(const Eigen::MatrixXd& cov, std::string_view source, std::s
         os << "entry [" << i << "][" << j << "] is not finite (" << cov(i, j) << ")";
         throw InvalidInput(source, field, os.str());
       }
-  // Relative to the largest entry: covariances in m^2 are often ~1e-4, so an absolute tolerance would
-  // let real asymmetries through.
-  const double scale = cov.cwiseAbs().maxCoeff();
+  // 1e-9 relative to the largest entry, but never below 1e-9 absolute: asymmetries below that are
+  // round-off for any covariance in m^2 or rad^2. (grid/convolve.cpp's fast path assumes this rule.)
+  const double scale = std::max(1.0, cov.cwiseAbs().maxCoeff());
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = i + 1; j < n; ++j)
       if (std::abs(cov(i, j) - cov(j, i)) > 1e-9 * scale) {

@@ -9,8 +9,8 @@
 
 namespace arplace {
 
-/// Checks that `cov` is square, finite, symmetric (to a relative tolerance of 1e-9) and positive
-/// semi-definite (smallest eigenvalue >= -1e-12 * max(1, largest)).
+/// Checks that `cov` is square, non-empty, finite, symmetric (|c_ij - c_ji| <= 1e-9 * max(1, max |c|))
+/// and positive semi-definite (smallest eigenvalue >= -1e-12 * max(1, largest)).
 /// @param source, field name the origin for the error message
 /// @throws InvalidInput naming source, field and the offending value or eigenvalue
 void checkCovariance(const Eigen::MatrixXd& cov, std::string_view source, std::string_view field);

@@ -70,14 +70,18 @@ TEST(CheckCovariance, RejectsAsymmetric) {
   EXPECT_NE(m.find("0.003"), std::string::npos) << m;
 }
 
-TEST(CheckCovariance, SymmetryToleranceIsRelative) {
-  // Small (m^2) entries: an asymmetry of 1e-10 on entries of 1e-4 is far above 1e-9 relative.
+TEST(CheckCovariance, SymmetryTolerance) {
+  // 1e-9 * max(1, largest entry): an asymmetry of 1e-8 on m^2 entries fails, round-off passes.
   Eigen::Matrix2d c;
-  c << 1e-4, 1e-5, 1e-5 + 1e-10, 1e-4;
+  c << 1e-4, 1e-5, 1e-5 + 1e-8, 1e-4;
   EXPECT_NE(covarianceError(c), "");
-  // Round-off asymmetry passes.
   c << 1e-4, 1e-5, 1e-5 * (1.0 + 1e-14), 1e-4;
   EXPECT_EQ(covarianceError(c), "");
+  // Large entries: the tolerance scales with them.
+  c << 1e6, 1e5, 1e5 + 1e-5, 1e6;
+  EXPECT_EQ(covarianceError(c), "");
+  c << 1e6, 1e5, 1e5 + 1e-2, 1e6;
+  EXPECT_NE(covarianceError(c), "");
 }
 
 TEST(CheckCovariance, RejectsNegativeEigenvalue) {
