@@ -13,18 +13,41 @@ namespace {
 // the scanline and the point-in-polygon reference compare against bit-identical centres.
 inline double centre(double origin, int i, double resolution) { return origin + (i + 0.5) * resolution; }
 
-// Smallest i in [0, n] whose cell centre is >= x (n when there is none). The estimate from the
-// division is corrected against the exact centres, so the result is the exact answer of the
+// Smallest i in [0, n] whose cell centre is >= x (n when there is none): the exact answer of the
 // comparison `centre >= x` that the even-odd rule asks for. NaN gives 0.
 inline int firstCentreAtOrAfter(double x, double origin, double resolution, double invResolution, int n) {
   const double t = (x - origin) * invResolution - 0.5;
   if (!(t > -1.0)) return 0;
   if (t >= n) return n;
-  int k = static_cast<int>(std::ceil(t));
-  k = std::clamp(k, 0, n);
+  int k = static_cast<int>(t);  // t in (-1, n): truncation, then up to the ceiling
+  k += static_cast<double>(k) < t ? 1 : 0;
   while (k > 0 && centre(origin, k - 1, resolution) >= x) --k;
   while (k < n && centre(origin, k, resolution) < x) ++k;
   return k;
+}
+
+// The same from an approximation t of the scaled coordinate (x - origin) / r - 1/2 whose error is far
+// below `margin` [cells]: its ceiling is certain unless t lies within the margin of an integer;
+// then -1 asks the caller for the exact computation (rare: centres on edges, aligned polygons).
+inline int ceilEstimate(double t, int n, double margin) {
+  if (!(t > -1.0)) return 0;  // a whole cell below centre 0
+  if (t >= n) return n;       // a whole cell above the last centre
+  // ceil(t) in floating point (|t| < 2^31 here): round to nearest by the 1.5 * 2^52 trick, then up.
+  constexpr double kRound = 6755399441055744.0;
+  double k = (t + kRound) - kRound;
+  k += k < t ? 1.0 : 0.0;
+  const double gap = k - t;  // in [0, 1)
+  return (gap > margin && gap < 1.0 - margin) ? static_cast<int>(k) : -1;
+}
+
+inline int firstCentreEstimate(double xa, double origin, double invResolution, int n, double margin) {
+  return ceilEstimate((xa - origin) * invResolution - 0.5, n, margin);
+}
+
+// Margin [cells] covering the round-off of coordinates of magnitude up to `magnitude` [m] (and of
+// the lattice origin) in the scaled coordinate, with several orders of magnitude to spare.
+inline double roundOffMargin(double magnitude, double origin, double invResolution) {
+  return 1e-9 + 1e-12 * (magnitude + std::abs(origin)) * invResolution;
 }
 
 void requireFinite(std::span<const Vector2> polygon, const Vector2& offset) {
@@ -54,16 +77,26 @@ void scanPolygon(const GridGeometry& g, std::span<const Vector2> polygon, const 
     if (a.y() != b.y()) {
       const double ylo = std::min(a.y(), b.y()), yhi = std::max(a.y(), b.y());
       // Rows with ylo <= centre < yhi: exactly those where (a.y <= yc) != (b.y <= yc).
-      const int lo = firstCentreAtOrAfter(ylo, oy, r, invR, g.height);
-      const int hi = firstCentreAtOrAfter(yhi, oy, r, invR, g.height);
+      const double ymargin = roundOffMargin(std::abs(ylo) + std::abs(yhi), oy, invR);
+      int lo = firstCentreEstimate(ylo, oy, invR, g.height, ymargin);
+      if (lo < 0) lo = firstCentreAtOrAfter(ylo, oy, r, invR, g.height);
+      int hi = firstCentreEstimate(yhi, oy, invR, g.height, ymargin);
+      if (hi < 0) hi = firstCentreAtOrAfter(yhi, oy, r, invR, g.height);
       if (lo < hi) {
         rowMin = std::min(rowMin, lo);
         rowMax = std::max(rowMax, hi);
         const double ex = b.x() - a.x(), ey = b.y() - a.y();
+        // The crossing in scaled x, t(iy) = t0 + iy * slope, by one multiply-add per row; only when
+        // it falls within round-off of a cell centre is it recomputed with containsPoint's exact
+        // expression and compared exactly.
+        const double slope = ex / ey;
+        const double ay = (oy - a.y()) * invR + 0.5;  // (centre y of row iy - a.y) / r = ay + iy
+        const double t0 = (a.x() - ox) * invR - 0.5 + ay * slope;
+        const double margin = roundOffMargin(std::abs(a.x()) + std::abs(b.x()), ox, invR) +
+                              1e-12 * std::abs(slope) * (std::abs(ay) + hi + std::abs(oy) * invR + 1.0);
         for (int iy = lo; iy < hi; ++iy) {
-          const double yc = centre(oy, iy, r);
-          const double x = a.x() + (yc - a.y()) * ex / ey;
-          const int s = firstCentreAtOrAfter(x, ox, r, invR, g.width);
+          int s = ceilEstimate(t0 + iy * slope, g.width, margin);
+          if (s < 0) s = firstCentreAtOrAfter(a.x() + (centre(oy, iy, r) - a.y()) * ex / ey, ox, r, invR, g.width);
           std::int32_t& c = counts[iy];
           buckets[static_cast<std::size_t>(iy) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>(c)] = s;
           ++c;

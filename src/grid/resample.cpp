@@ -63,6 +63,43 @@ void requireResampleArgs(const Grid& src, const Pose2& dstFromSrc, const Grid& d
   ARPLACE_REQUIRE(dstFromSrc.isFinite(), "resampling pose must be finite");
 }
 
+// The source coordinate of dst cell centres is affine in the cell index: u = u0 + ix * ux + iy * uy
+// (and v likewise), u in source-centre units when `centreUnits` (cell (i, j) centre at u = i) or in
+// source-cell units otherwise (cell i covers [i, i+1)).
+struct AffineMap {
+  double u0, ux, uy, v0, vx, vy;
+};
+
+AffineMap sourceCoordinates(const GridGeometry& gs, const GridGeometry& gd, const Pose2& dstFromSrc, bool centreUnits) {
+  const double c = std::cos(dstFromSrc.yaw), s = std::sin(dstFromSrc.yaw);
+  const double invRs = 1.0 / gs.resolution, rd = gd.resolution;
+  // p_S = R^T (p_D - t) at the centre of dst cell (0, 0).
+  const double dx = gd.origin.x() + 0.5 * rd - dstFromSrc.x, dy = gd.origin.y() + 0.5 * rd - dstFromSrc.y;
+  const double shift = centreUnits ? 0.5 : 0.0;
+  AffineMap m;
+  m.u0 = (c * dx + s * dy - gs.origin.x()) * invRs - shift;
+  m.v0 = (-s * dx + c * dy - gs.origin.y()) * invRs - shift;
+  m.ux = c * rd * invRs;
+  m.uy = s * rd * invRs;
+  m.vx = -s * rd * invRs;
+  m.vy = c * rd * invRs;
+  return m;
+}
+
+// Narrows [ix0, ix1) to the cells whose u = a + ix * b may lie in (lo, hi), widened by a cell.
+void narrowRange(double a, double b, double lo, double hi, int& ix0, int& ix1) {
+  if (ix0 >= ix1) return;
+  if (std::abs(b) < 1e-12) {
+    if (!(a > lo - 1e-6 && a < hi + 1e-6)) ix1 = ix0;  // the per-cell test decides the rest
+    return;
+  }
+  double t0 = (lo - a) / b, t1 = (hi - a) / b;
+  if (t0 > t1) std::swap(t0, t1);
+  const double f0 = std::floor(t0) - 1.0, f1 = std::ceil(t1) + 2.0;
+  if (f0 > ix0) ix0 = f0 >= ix1 ? ix1 : static_cast<int>(f0);
+  if (f1 < ix1) ix1 = f1 <= ix0 ? ix0 : static_cast<int>(f1);
+}
+
 }  // namespace
 
 void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
@@ -72,26 +109,25 @@ void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
   const GridGeometry& gd = dst.geometry();
   const int ws = gs.width, hs = gs.height;
   if (ws == 0 || hs == 0 || gd.width == 0 || gd.height == 0) return;
-  const double rs = gs.resolution, rd = gd.resolution;
+  const double rs = gs.resolution;
   // Bilinear support with the zero ring: centres of cells -1 and ws, i.e. half a cell beyond src.
   const CellRange cr = reachableCells(gd, dstFromSrc, gs.origin.x() - 0.5 * rs, gs.origin.y() - 0.5 * rs,
                                       gs.origin.x() + (ws + 0.5) * rs, gs.origin.y() + (hs + 0.5) * rs);
-  const double c = std::cos(dstFromSrc.yaw), s = std::sin(dstFromSrc.yaw);
-  const double invRs = 1.0 / rs;
+  const AffineMap m = sourceCoordinates(gs, gd, dstFromSrc, true);
   const float* sd = src.data().data();
   const auto sstride = static_cast<std::size_t>(ws);
-  auto at = [&](int i, int j) -> float {
-    if (i < 0 || i >= ws || j < 0 || j >= hs) return 0.0f;
+  auto at = [&](int i, int j) -> double {
+    if (i < 0 || i >= ws || j < 0 || j >= hs) return 0.0;
     return sd[static_cast<std::size_t>(j) * sstride + static_cast<std::size_t>(i)];
   };
   for (int iy = cr.iy0; iy < cr.iy1; ++iy) {
-    const double dy = gd.origin.y() + (iy + 0.5) * rd - dstFromSrc.y;
+    const double ur = m.u0 + iy * m.uy, vr = m.v0 + iy * m.vy;
+    int ix0 = cr.ix0, ix1 = cr.ix1;
+    narrowRange(ur, m.ux, -1.0, ws, ix0, ix1);
+    narrowRange(vr, m.vx, -1.0, hs, ix0, ix1);
     float* row = dst.data().data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(gd.width);
-    for (int ix = cr.ix0; ix < cr.ix1; ++ix) {
-      const double dx = gd.origin.x() + (ix + 0.5) * rd - dstFromSrc.x;
-      // p_S = R^T (p_D - t), in source-centre units.
-      const double u = (c * dx + s * dy - gs.origin.x()) * invRs - 0.5;
-      const double v = (-s * dx + c * dy - gs.origin.y()) * invRs - 0.5;
+    for (int ix = ix0; ix < ix1; ++ix) {
+      const double u = ur + ix * m.ux, v = vr + ix * m.vx;
       if (!(u > -1.0 && u < ws && v > -1.0 && v < hs)) continue;
       int i0, j0;
       double fx, fy;
@@ -117,19 +153,19 @@ void resampleNearestInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
   const GridGeometry& gd = dst.geometry();
   const int ws = gs.width, hs = gs.height;
   if (ws == 0 || hs == 0 || gd.width == 0 || gd.height == 0) return;
-  const double rs = gs.resolution, rd = gd.resolution;
+  const double rs = gs.resolution;
   const CellRange cr = reachableCells(gd, dstFromSrc, gs.origin.x(), gs.origin.y(), gs.origin.x() + ws * rs,
                                       gs.origin.y() + hs * rs);
-  const double c = std::cos(dstFromSrc.yaw), s = std::sin(dstFromSrc.yaw);
-  const double invRs = 1.0 / rs;
+  const AffineMap m = sourceCoordinates(gs, gd, dstFromSrc, false);
   const float* sd = src.data().data();
   for (int iy = cr.iy0; iy < cr.iy1; ++iy) {
-    const double dy = gd.origin.y() + (iy + 0.5) * rd - dstFromSrc.y;
+    const double ur = m.u0 + iy * m.uy, vr = m.v0 + iy * m.vy;
+    int ix0 = cr.ix0, ix1 = cr.ix1;
+    narrowRange(ur, m.ux, 0.0, ws, ix0, ix1);
+    narrowRange(vr, m.vx, 0.0, hs, ix0, ix1);
     float* row = dst.data().data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(gd.width);
-    for (int ix = cr.ix0; ix < cr.ix1; ++ix) {
-      const double dx = gd.origin.x() + (ix + 0.5) * rd - dstFromSrc.x;
-      const double u = std::floor((c * dx + s * dy - gs.origin.x()) * invRs);
-      const double v = std::floor((-s * dx + c * dy - gs.origin.y()) * invRs);
+    for (int ix = ix0; ix < ix1; ++ix) {
+      const double u = std::floor(ur + ix * m.ux), v = std::floor(vr + ix * m.vx);
       if (!(u >= 0.0 && u < ws && v >= 0.0 && v < hs)) continue;
       row[ix] = sd[static_cast<std::size_t>(v) * static_cast<std::size_t>(ws) + static_cast<std::size_t>(u)];
     }

@@ -145,6 +145,43 @@ TEST(Resample, ResolutionChangePreservesMassApproximately) {
   EXPECT_NEAR(massDst, massSrc, 0.01 * massSrc);
 }
 
+// Reference: bilinear interpolation of the zero-padded source at every dst centre, no shortcuts.
+double bilinearReference(const Grid& src, const Vector2& p) {
+  const GridGeometry& g = src.geometry();
+  const double u = (p.x() - g.origin.x()) / g.resolution - 0.5, v = (p.y() - g.origin.y()) / g.resolution - 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const int i = static_cast<int>(fu), j = static_cast<int>(fv);
+  auto at = [&](int a, int b) -> double {
+    return (a < 0 || a >= g.width || b < 0 || b >= g.height) ? 0.0 : src.at(a, b);
+  };
+  const double fx = u - fu, fy = v - fv;
+  return (1 - fx) * (1 - fy) * at(i, j) + fx * (1 - fy) * at(i + 1, j) + (1 - fx) * fy * at(i, j + 1) + fx * fy * at(i + 1, j + 1);
+}
+
+TEST(Resample, MatchesAPerCellReferenceForRandomPoses) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Grid src = randomGrid(makeGeometry(u(rng), u(rng), 0.05 + 0.03 * (u(rng) + 1.0), 7 + trial % 9, 5 + trial % 7), 100 + trial);
+    const Pose2 pose{u(rng), u(rng), kPi * u(rng)};
+    Grid dst(GridGeometry::covering(-2.0, -2.0, 2.0, 2.0, 0.02 + 0.02 * (u(rng) + 1.0)), 5.0f);
+    Grid nearest(dst.geometry(), 5.0f);
+    resampleInto(src, pose, dst);
+    resampleNearestInto(src, pose, nearest);
+    for (int iy = 0; iy < dst.height(); ++iy)
+      for (int ix = 0; ix < dst.width(); ++ix) {
+        const Vector2 ps = pose.inverseTransformPoint(dst.geometry().cellCentre(ix, iy));
+        ASSERT_NEAR(dst.at(ix, iy), bilinearReference(src, ps), 1e-5) << trial << ": " << ix << "," << iy;
+        const auto cell = src.geometry().cellOf(ps);
+        if (cell) {
+          ASSERT_EQ(nearest.at(ix, iy), src.at((*cell)(0), (*cell)(1))) << trial;
+        } else {
+          ASSERT_EQ(nearest.at(ix, iy), 0.0f) << trial;
+        }
+      }
+  }
+}
+
 TEST(MirrorGridY, FlipsRowsAndTwiceIsIdentity) {
   const Grid src = randomGrid(makeGeometry(0.2, -0.35, 0.05, 9, 14), 4);
   Grid m, mm;
