@@ -140,14 +140,15 @@ void gaussianKernelInto(Kernel& out, const Matrix2& cov, double resolution, doub
       const double mx = normalMass(a / sx, b / sx);
       if (mx <= 0.0) continue;
       const double mu = beta * 0.5 * (a + b);
+      // Upper tail Q at the row boundaries, so each row's mass is one difference (absolute error
+      // ~1e-16, far below float).
+      double qLow = sc > 0.0 ? 0.5 * std::erfc(((-ry - 0.5) * resolution - mu) / sc * kInvSqrt2)
+                             : ((-ry - 0.5) * resolution <= mu ? 1.0 : 0.0);
       for (int dy = -ry; dy <= ry; ++dy) {
-        const double ylo = (dy - 0.5) * resolution, yhi = (dy + 0.5) * resolution;
-        double my;
-        if (sc > 0.0) {
-          my = normalMass((ylo - mu) / sc, (yhi - mu) / sc);
-        } else {
-          my = (ylo <= mu && mu < yhi) ? 1.0 : 0.0;
-        }
+        const double yhi = (dy + 0.5) * resolution;
+        const double qHigh = sc > 0.0 ? 0.5 * std::erfc((yhi - mu) / sc * kInvSqrt2) : (yhi <= mu ? 1.0 : 0.0);
+        const double my = qLow - qHigh;
+        qLow = qHigh;
         if (my <= 0.0) continue;
         const double m = mx * my;
         out.weights[static_cast<std::size_t>(dy + ry) * nx + static_cast<std::size_t>(dx + rx)] += static_cast<float>(m);

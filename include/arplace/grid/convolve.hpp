@@ -35,7 +35,13 @@ struct Kernel {
 /// error function when the covariance is diagonal, which makes the kernel separable; otherwise the
 /// mass is integrated numerically on a sub-cell lattice), truncated at `truncateSigmas` standard
 /// deviations along each axis and renormalised. A zero covariance gives the identity.
-/// @throws InvalidInput if cov is not finite, symmetric, positive semi-definite
+/// Radius along an axis: ceil(truncateSigmas * sigma / resolution) cells (0 for zero variance).
+/// The covariance counts as diagonal when |cov(0,1)| <= 1e-12 * max(cov(0,0), cov(1,1)); then
+/// `weights`, `wx` and `wy` are all filled and `separable` is set. Otherwise x is integrated on 8
+/// sub-intervals per cell and y | x exactly, which also handles rank-deficient covariances.
+/// @throws InvalidInput (field "robot covariance") if cov is not finite, symmetric, positive
+///         semi-definite, or needs a radius over 20000 cells
+/// @throws PreconditionError for a non-positive resolution or truncateSigmas
 Kernel gaussianKernel(const Matrix2& cov, double resolution, double truncateSigmas = 4.0);
 
 /// gaussianKernel() into an existing kernel, reusing its buffers: no allocation once `out` has
@@ -45,8 +51,12 @@ void gaussianKernelInto(Kernel& out, const Matrix2& cov, double resolution, doub
 
 /// A kernel from weighted samples of the offset true - believed position [m] (e.g. a particle
 /// filter's particles minus the mean pose, in the grid's axes): each weight is assigned to the cell
-/// containing its offset, cells centred on offset 0 (dissertation 4.2.2.3). Weights are normalised.
-/// @throws InvalidInput for an empty set, negative or non-finite weights, or a zero total
+/// containing its offset, cells centred on offset 0 (dissertation 4.2.2.3): offset cell k holds
+/// [(k - 1/2) r, (k + 1/2) r). Weights are normalised. The radii are the largest |k| of a particle of
+/// positive weight; the kernel is not separable.
+/// @throws InvalidInput (field "robot.particles" or "robot.particles[i]") for an empty set, a size
+///         mismatch, negative or non-finite weights, non-finite offsets, an offset over 20000
+///         cells away, or a zero total
 Kernel particleKernel(std::span<const Vector2> offsets, std::span<const double> weights, double resolution);
 
 /// particleKernel() into an existing kernel, reusing its buffers (no allocation once warmed up).
@@ -56,6 +66,7 @@ void particleKernelInto(Kernel& out, std::span<const Vector2> offsets, std::span
 
 /// out(c) = sum_k w(k) * in(c + k), in taken as 0 outside its grid. `out` is re-shaped to in's
 /// geometry; `scratch` is a buffer for the separable path. No allocation once warmed up.
+/// @throws PreconditionError if in, out and scratch are not distinct or the kernel is malformed
 void convolve(const Grid& in, const Kernel& kernel, Grid& out, Grid& scratch);
 
 /// Mirrors a kernel across the x-axis (dy -> -dy), for left-arm problems (dissertation 5.4).

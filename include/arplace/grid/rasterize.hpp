@@ -28,7 +28,10 @@ class CoverageCounter {
   const GridGeometry& geometry() const { return geometry_; }
 
   /// Adds one to every cell whose centre lies inside `polygon` (any orientation, even-odd rule),
-  /// shifted by `offset` [m] (the polygon's vertices are p + offset).
+  /// shifted by `offset` [m] (the polygon's vertices are p + offset). Parts outside the grid are
+  /// clipped; a polygon with fewer than 3 vertices covers nothing but still counts in
+  /// polygonCount(). The result equals coverageNaive() exactly, ties included.
+  /// @throws PreconditionError if a vertex or the offset is not finite
   void addPolygon(std::span<const Vector2> polygon, const Vector2& offset = Vector2::Zero());
 
   /// Number of polygons added since reset.
