@@ -43,6 +43,8 @@ constexpr double kMarginTopTitle = 34.0;
 constexpr double kMarginTopPlain = 14.0;
 constexpr double kMarginRight = 104.0;
 constexpr double kBarGap = 16.0;
+constexpr double kUiReferencePlot = 600.0;  // [px] plot side up to which the ui scale is 1
+constexpr double kMaxUiScale = 2.5;
 constexpr double kBarWidth = 16.0;
 
 constexpr double kTickFont = 11.0;
@@ -166,10 +168,10 @@ std::vector<Vector2> grownOutline(const std::vector<Vector2>& outline, const Mat
   return convexHull(std::move(pts));
 }
 
-void strokeDashed(cairo_t* cr, double width) {
-  const double dashes[] = {5.0, 3.0};
+void strokeDashed(cairo_t* cr, double width, double u) {
+  const double dashes[] = {5.0 * u, 3.0 * u};
   cairo_set_dash(cr, dashes, 2, 0.0);
-  cairo_set_line_width(cr, width);
+  cairo_set_line_width(cr, width * u);
   cairo_stroke(cr);
   cairo_set_dash(cr, nullptr, 0, 0.0);
 }
@@ -192,7 +194,7 @@ void drawText(cairo_t* cr, std::string_view text, double x, double y, double siz
   if (halo) {
     cairo_text_path(cr, s.c_str());
     cairo_set_source_rgba(cr, 1.0, 1.0, 1.0, 0.85);
-    cairo_set_line_width(cr, 3.0);
+    cairo_set_line_width(cr, 0.3 * size);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_stroke(cr);
     cairo_move_to(cr, left, y);
@@ -235,14 +237,14 @@ int decimalsFor(double step) {
 }
 
 /// Axis tick spacing [m]: 0.5 m for extents up to 6 m, 1 m beyond (0.1 / 0.2 m below 1 m), made
-/// coarser (1-2-5) until ticks are at least 40 px apart.
-double axisStep(double extent, double pixelsPerMetre) {
+/// coarser (1-2-5) until ticks are at least 40 px (times the ui scale) apart.
+double axisStep(double extent, double pixelsPerMetre, double u) {
   static constexpr double kSteps[] = {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0};
   double start = extent <= 6.0 ? 0.5 : 1.0;
   if (extent < 1.0) start = extent < 0.5 ? 0.1 : 0.2;
   for (const double s : kSteps) {
     if (s + 1e-12 < start) continue;
-    if (s * pixelsPerMetre >= 40.0) return s;
+    if (s * pixelsPerMetre >= 40.0 * u) return s;
   }
   return kSteps[std::size(kSteps) - 1];
 }
@@ -322,7 +324,7 @@ void drawIsobars(cairo_t* cr, const PictureLayout& layout, const Grid& grid, con
     if (!std::isfinite(level)) continue;
     for (const Isoline& line : isolines(grid, level)) pathPolyline(cr, layout, line.points, line.closed);
     setColour(cr, kBlack);
-    cairo_set_line_width(cr, std::fabs(level - 0.5f) < 1e-6f ? 1.8 : 1.0);
+    cairo_set_line_width(cr, (std::fabs(level - 0.5f) < 1e-6f ? 1.8 : 1.0) * layout.uiScale);
     cairo_stroke(cr);
   }
 }
@@ -336,14 +338,14 @@ void drawTables(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
       if (!grown.empty()) {
         pathPolyline(cr, layout, grown, true);
         setColour(cr, kTableLine);
-        strokeDashed(cr, 1.0);
+        strokeDashed(cr, 1.0, layout.uiScale);
       }
     }
     pathPolyline(cr, layout, outline, true);
     setColour(cr, kTableFill);
     cairo_fill_preserve(cr);
     setColour(cr, kTableLine);
-    cairo_set_line_width(cr, 1.5);
+    cairo_set_line_width(cr, 1.5 * layout.uiScale);
     cairo_stroke(cr);
   }
 }
@@ -360,14 +362,14 @@ void drawObstacles(cairo_t* cr, const PictureLayout& layout, const Scene& scene)
       if (!grown.empty()) {
         pathPolyline(cr, layout, grown, true);
         setColour(cr, kObstacleLine);
-        strokeDashed(cr, 1.0);
+        strokeDashed(cr, 1.0, layout.uiScale);
       }
     }
     pathPolyline(cr, layout, corners, true);
     setColour(cr, kObstacleFill);
     cairo_fill_preserve(cr);
     setColour(cr, kObstacleLine);
-    cairo_set_line_width(cr, 1.2);
+    cairo_set_line_width(cr, 1.2 * layout.uiScale);
     cairo_stroke(cr);
   }
 }
@@ -376,7 +378,7 @@ void drawPolygons(cairo_t* cr, const PictureLayout& layout, const std::vector<st
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const auto& poly : polygons) pathPolyline(cr, layout, poly, true);
   setColour(cr, kPolygon);
-  cairo_set_line_width(cr, 1.0);
+  cairo_set_line_width(cr, 1.0 * layout.uiScale);
   cairo_stroke(cr);
 }
 
@@ -384,16 +386,18 @@ void drawFailures(cairo_t* cr, const PictureLayout& layout, const Scene& scene) 
   for (const Vector2& f : scene.failures) {
     if (!finite(f)) continue;
     const Vector2 q = layout.toPixel(f);
-    for (const double width : {3.5, 1.5}) {
-      cairo_move_to(cr, q.x() - 4.0, q.y() - 4.0);
-      cairo_line_to(cr, q.x() + 4.0, q.y() + 4.0);
-      cairo_move_to(cr, q.x() - 4.0, q.y() + 4.0);
-      cairo_line_to(cr, q.x() + 4.0, q.y() - 4.0);
-      if (width > 2.0)
+    const double u = layout.uiScale;
+    const double h = 4.0 * u;
+    for (const bool halo : {true, false}) {
+      cairo_move_to(cr, q.x() - h, q.y() - h);
+      cairo_line_to(cr, q.x() + h, q.y() + h);
+      cairo_move_to(cr, q.x() - h, q.y() + h);
+      cairo_line_to(cr, q.x() + h, q.y() - h);
+      if (halo)
         cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
       else
         setColour(cr, kBlack);
-      cairo_set_line_width(cr, width);
+      cairo_set_line_width(cr, (halo ? 3.5 : 1.5) * u);
       cairo_stroke(cr);
     }
   }
@@ -402,6 +406,7 @@ void drawFailures(cairo_t* cr, const PictureLayout& layout, const Scene& scene) 
 void drawRobot(cairo_t* cr, const PictureLayout& layout, const Scene& scene, double radius) {
   const RobotEstimate& robot = scene.robot;
   const double s = layout.pixelsPerMetre;
+  const double u = layout.uiScale;
   if (!robot.particles.empty()) {
     double wmax = 0.0;
     for (const Particle& p : robot.particles)
@@ -409,7 +414,7 @@ void drawRobot(cairo_t* cr, const PictureLayout& layout, const Scene& scene, dou
     for (const Particle& p : robot.particles) {
       if (!finite(p.position) || !std::isfinite(p.weight) || p.weight < 0.0) continue;
       const Vector2 q = layout.toPixel(p.position);
-      const double r = 1.0 + 2.0 * (wmax > 0.0 ? std::sqrt(p.weight / wmax) : 0.0);
+      const double r = (1.0 + 2.0 * (wmax > 0.0 ? std::sqrt(p.weight / wmax) : 0.0)) * u;
       cairo_arc(cr, q.x(), q.y(), r, 0.0, 2.0 * kPi);
       setColour(cr, kRobot, 0.7);
       cairo_fill(cr);
@@ -418,16 +423,14 @@ void drawRobot(cairo_t* cr, const PictureLayout& layout, const Scene& scene, dou
   if (!robot.pose.isFinite()) return;
   const Vector2 c = layout.toPixel(robot.pose.translation());
   if (std::isfinite(radius) && radius > 0.0) {
-    cairo_arc(cr, c.x(), c.y(), radius * s, 0.0, 2.0 * kPi);
-    setColour(cr, kRobot, 0.12);
-    cairo_fill_preserve(cr);
+    cairo_arc(cr, c.x(), c.y(), radius * s, 0.0, 2.0 * kPi);  // unfilled: the cells below stay readable
     setColour(cr, kRobot);
-    cairo_set_line_width(cr, 1.8);
+    cairo_set_line_width(cr, 1.8 * u);
     cairo_stroke(cr);
     const Vector2 tip = layout.toPixel(robot.pose.translation() + radius * robot.pose.xAxis());
     cairo_move_to(cr, c.x(), c.y());
     cairo_line_to(cr, tip.x(), tip.y());
-    cairo_set_line_width(cr, 2.0);
+    cairo_set_line_width(cr, 2.0 * u);
     cairo_stroke(cr);
   }
   const Matrix2 cov = robot.covariance.topLeftCorner<2, 2>();
@@ -435,16 +438,18 @@ void drawRobot(cairo_t* cr, const PictureLayout& layout, const Scene& scene, dou
   if (!ellipse.empty()) {
     pathPolyline(cr, layout, ellipse, true);
     setColour(cr, kUncertainty);
-    cairo_set_line_width(cr, 1.5);
+    cairo_set_line_width(cr, 1.5 * u);
     cairo_stroke(cr);
   }
-  cairo_arc(cr, c.x(), c.y(), 2.0, 0.0, 2.0 * kPi);
+  cairo_arc(cr, c.x(), c.y(), 2.0 * u, 0.0, 2.0 * kPi);
   setColour(cr, kRobot);
   cairo_fill(cr);
 }
 
 void drawObjects(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
   const double s = layout.pixelsPerMetre;
+  const double u = layout.uiScale;
+  const double radius = std::max(kObjectRadius * s, 2.5 * u);  // [px]
   for (const SceneObject& obj : scene.objects) {
     if (!finite(obj.position)) continue;
     const std::vector<Vector2> ellipse =
@@ -452,7 +457,7 @@ void drawObjects(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
     if (!ellipse.empty()) {
       pathPolyline(cr, layout, ellipse, true);
       setColour(cr, kUncertainty);
-      cairo_set_line_width(cr, 1.2);
+      cairo_set_line_width(cr, 1.2 * u);
       cairo_stroke(cr);
     }
     const Vector2 c = layout.toPixel(obj.position);
@@ -463,27 +468,28 @@ void drawObjects(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
       cairo_move_to(cr, a.x(), a.y());
       cairo_line_to(cr, b.x(), b.y());
       setColour(cr, kBlack);
-      cairo_set_line_width(cr, 2.5);
+      cairo_set_line_width(cr, 2.5 * u);
       cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
       cairo_stroke(cr);
     }
-    cairo_arc(cr, c.x(), c.y(), std::max(kObjectRadius * s, 2.5), 0.0, 2.0 * kPi);
+    cairo_arc(cr, c.x(), c.y(), radius, 0.0, 2.0 * kPi);
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
     cairo_fill_preserve(cr);
     setColour(cr, kBlack);
-    cairo_set_line_width(cr, 1.2);
+    cairo_set_line_width(cr, 1.2 * u);
     cairo_stroke(cr);
     if (!obj.name.empty())
-      drawText(cr, obj.name, c.x() + std::max(kObjectRadius * s, 2.5) + 3.0, c.y() - 3.0, kLabelFont, Align::Left,
-               false, true);
+      drawText(cr, obj.name, c.x() + radius + 3.0 * u, c.y() - 3.0 * u, kLabelFont * u, Align::Left, false, true);
   }
 }
 
 void drawBest(cairo_t* cr, const PictureLayout& layout, const Vector2& best, double resolution) {
   if (!finite(best)) return;
   const Vector2 c = layout.toPixel(best);
-  const double side = std::max(resolution * layout.pixelsPerMetre, kBestMinSide);
-  cairo_rectangle(cr, c.x() - side / 2.0 - 1.0, c.y() - side / 2.0 - 1.0, side + 2.0, side + 2.0);
+  const double side = std::max(resolution * layout.pixelsPerMetre, kBestMinSide * layout.uiScale);
+  const double border = std::max(1.0, std::round(layout.uiScale));
+  cairo_rectangle(cr, c.x() - side / 2.0 - border, c.y() - side / 2.0 - border, side + 2.0 * border,
+                  side + 2.0 * border);
   cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
   cairo_fill(cr);
   cairo_rectangle(cr, c.x() - side / 2.0, c.y() - side / 2.0, side, side);
@@ -492,17 +498,18 @@ void drawBest(cairo_t* cr, const PictureLayout& layout, const Vector2& best, dou
 }
 
 void drawAxes(cairo_t* cr, const PictureLayout& layout) {
+  const double u = layout.uiScale;
   const double left = layout.plotLeft;
   const double top = layout.plotTop;
   const double right = left + layout.plotWidth;
   const double bottom = top + layout.plotHeight;
   cairo_rectangle(cr, left, top, layout.plotWidth, layout.plotHeight);
   setColour(cr, kBlack);
-  cairo_set_line_width(cr, 1.0);
+  cairo_set_line_width(cr, 1.0 * u);
   cairo_stroke(cr);
 
   const Vector2 extent = layout.worldMax - layout.worldMin;
-  const double step = axisStep(std::max(extent.x(), extent.y()), layout.pixelsPerMetre);
+  const double step = axisStep(std::max(extent.x(), extent.y()), layout.pixelsPerMetre, u);
   const int decimals = decimalsFor(step);
   const double eps = 1e-9 * std::max(1.0, std::max(std::fabs(layout.worldMin.maxCoeff()), std::fabs(layout.worldMax.maxCoeff())));
   for (int axis = 0; axis < 2; ++axis) {
@@ -514,29 +521,31 @@ void drawAxes(cairo_t* cr, const PictureLayout& layout) {
       if (axis == 0) {
         const double x = layout.toPixel({v, layout.worldMin.y()}).x();
         cairo_move_to(cr, x, bottom);
-        cairo_line_to(cr, x, bottom + 5.0);
+        cairo_line_to(cr, x, bottom + 5.0 * u);
         cairo_stroke(cr);
-        drawText(cr, label, x, bottom + 18.0, kTickFont, Align::Centre);
+        drawText(cr, label, x, bottom + 18.0 * u, kTickFont * u, Align::Centre);
       } else {
         const double y = layout.toPixel({layout.worldMin.x(), v}).y();
         cairo_move_to(cr, left, y);
-        cairo_line_to(cr, left - 5.0, y);
+        cairo_line_to(cr, left - 5.0 * u, y);
         cairo_stroke(cr);
-        drawText(cr, label, left - 8.0, y + 4.0, kTickFont, Align::Right);
+        drawText(cr, label, left - 8.0 * u, y + 4.0 * u, kTickFont * u, Align::Right);
       }
     }
   }
-  drawText(cr, "x [m]", (left + right) / 2.0, bottom + 38.0, kAxisFont, Align::Centre);
+  drawText(cr, "x [m]", (left + right) / 2.0, bottom + 38.0 * u, kAxisFont * u, Align::Centre);
   cairo_save(cr);
-  cairo_translate(cr, 16.0, (top + bottom) / 2.0);
+  cairo_translate(cr, 16.0 * u, (top + bottom) / 2.0);
   cairo_rotate(cr, -kPi / 2.0);
-  drawText(cr, "y [m]", 0.0, 0.0, kAxisFont, Align::Centre);
+  drawText(cr, "y [m]", 0.0, 0.0, kAxisFont * u, Align::Centre);
   cairo_restore(cr);
 }
 
 void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, const ValueRange& range,
                    const std::vector<float>& isobars) {
-  const double x = layout.plotLeft + layout.plotWidth + kBarGap;
+  const double u = layout.uiScale;
+  const double x = layout.plotLeft + layout.plotWidth + kBarGap * u;
+  const double barWidth = kBarWidth * u;
   const double top = layout.plotTop;
   const double height = layout.plotHeight;
   const int rows = std::max(1, static_cast<int>(std::ceil(height)));
@@ -545,7 +554,7 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
     setColour(cr, scale == ColorScale::Probability ? probabilityColour(t) : utilityColour(t));
     const double y0 = top + height * i / rows;
     const double y1 = top + height * (i + 1) / rows;
-    cairo_rectangle(cr, x, y0, kBarWidth, y1 - y0 + 0.5);
+    cairo_rectangle(cr, x, y0, barWidth, y1 - y0 + 0.5);
     cairo_fill(cr);
   }
   auto yOf = [&](double t) { return top + (1.0 - t) * height; };
@@ -553,15 +562,15 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
     for (const float level : isobars) {
       if (!(level > 0.0f && level < 1.0f)) continue;
       cairo_move_to(cr, x, yOf(level));
-      cairo_line_to(cr, x + kBarWidth, yOf(level));
+      cairo_line_to(cr, x + barWidth, yOf(level));
       setColour(cr, kBlack);
-      cairo_set_line_width(cr, std::fabs(level - 0.5f) < 1e-6f ? 1.8 : 1.0);
+      cairo_set_line_width(cr, (std::fabs(level - 0.5f) < 1e-6f ? 1.8 : 1.0) * u);
       cairo_stroke(cr);
     }
   }
-  cairo_rectangle(cr, x, top, kBarWidth, height);
+  cairo_rectangle(cr, x, top, barWidth, height);
   setColour(cr, kBlack);
-  cairo_set_line_width(cr, 1.0);
+  cairo_set_line_width(cr, 1.0 * u);
   cairo_stroke(cr);
 
   std::vector<std::pair<double, std::string>> ticks;  // (t, label)
@@ -585,36 +594,38 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
   double labelWidth = 0.0;
   for (const auto& [t, label] : ticks) {
     const double y = yOf(t);
-    cairo_move_to(cr, x + kBarWidth, y);
-    cairo_line_to(cr, x + kBarWidth + 4.0, y);
+    cairo_move_to(cr, x + barWidth, y);
+    cairo_line_to(cr, x + barWidth + 4.0 * u, y);
     setColour(cr, kBlack);
-    cairo_set_line_width(cr, 1.0);
+    cairo_set_line_width(cr, 1.0 * u);
     cairo_stroke(cr);
-    drawText(cr, label, x + kBarWidth + 6.0, y + 4.0, kTickFont, Align::Left);
-    labelWidth = std::max(labelWidth, textWidth(cr, label, kTickFont, false));
+    drawText(cr, label, x + barWidth + 6.0 * u, y + 4.0 * u, kTickFont * u, Align::Left);
+    labelWidth = std::max(labelWidth, textWidth(cr, label, kTickFont * u, false));
   }
   cairo_save(cr);
-  cairo_translate(cr, std::min(x + kBarWidth + 6.0 + labelWidth + 14.0, layout.width - 6.0), top + height / 2.0);
+  cairo_translate(cr, std::min(x + barWidth + (6.0 + 14.0) * u + labelWidth, layout.width - 6.0 * u),
+                  top + height / 2.0);
   cairo_rotate(cr, -kPi / 2.0);
-  drawText(cr, name, 0.0, 0.0, kAxisFont, Align::Centre);
+  drawText(cr, name, 0.0, 0.0, kAxisFont * u, Align::Centre);
   cairo_restore(cr);
 
   if (range.anyNonFinite) {
-    const double y = top + height + 8.0;
-    cairo_rectangle(cr, x, y, kBarWidth, 10.0);
+    const double y = top + height + 8.0 * u;
+    cairo_rectangle(cr, x, y, barWidth, 10.0 * u);
     setColour(cr, kBlack);
     cairo_fill(cr);
-    drawText(cr, "-inf", x + kBarWidth + 6.0, y + 9.0, kTickFont, Align::Left);
+    drawText(cr, "-inf", x + barWidth + 6.0 * u, y + 9.0 * u, kTickFont * u, Align::Left);
   }
 }
 
 void drawTitle(cairo_t* cr, const PictureLayout& layout, const std::string& title) {
   if (title.empty()) return;
-  double size = kTitleFont;
-  const double room = layout.width - 8.0;
+  const double u = layout.uiScale;
+  double size = kTitleFont * u;
+  const double room = layout.width - 8.0 * u;
   const double w = textWidth(cr, title, size, true);
   if (w > room) size = std::max(8.0, size * room / w);
-  drawText(cr, title, layout.width / 2.0, 22.0, size, Align::Centre, true);
+  drawText(cr, title, layout.width / 2.0, 22.0 * u, size, Align::Centre, true);
 }
 
 }  // namespace
@@ -640,16 +651,27 @@ PictureLayout pictureLayout(const GridGeometry& geometry, int pixelsPerMetre, bo
   layout.worldMax = geometry.upperCorner();
   const Vector2 extent = layout.worldMax - layout.worldMin;
   ARPLACE_REQUIRE(extent.allFinite(), "grid extent must be finite");
-  const double top = withTitle ? kMarginTopTitle : kMarginTopPlain;
-  const double roomX = kMaxPictureSide - kMarginLeft - kMarginRight;
-  const double roomY = kMaxPictureSide - top - kMarginBottom;
-  layout.pixelsPerMetre = std::min({static_cast<double>(pixelsPerMetre), roomX / extent.x(), roomY / extent.y()});
-  layout.plotLeft = kMarginLeft;
-  layout.plotTop = top;
-  layout.plotWidth = extent.x() * layout.pixelsPerMetre;
-  layout.plotHeight = extent.y() * layout.pixelsPerMetre;
-  layout.width = std::min(kMaxPictureSide, static_cast<int>(std::ceil(kMarginLeft + layout.plotWidth + kMarginRight)));
-  layout.height = std::min(kMaxPictureSide, static_cast<int>(std::ceil(top + layout.plotHeight + kMarginBottom)));
+  const double top1 = withTitle ? kMarginTopTitle : kMarginTopPlain;
+  // The scale, capped so that the picture fits kMaxPictureSide with margins of ui scale 1.
+  double ppm = std::min({static_cast<double>(pixelsPerMetre),
+                         (kMaxPictureSide - kMarginLeft - kMarginRight) / extent.x(),
+                         (kMaxPictureSide - top1 - kMarginBottom) / extent.y()});
+  // Text, lines and margins grow with the plot (1 up to a 600 px plot, at most kMaxUiScale) so that
+  // large pictures keep their proportions; then the scale is capped again for the larger margins.
+  const double u = std::clamp(std::min(extent.x(), extent.y()) * ppm / kUiReferencePlot, 1.0, kMaxUiScale);
+  const double left = kMarginLeft * u;
+  const double top = top1 * u;
+  const double right = kMarginRight * u;
+  const double bottom = kMarginBottom * u;
+  ppm = std::min({ppm, (kMaxPictureSide - left - right) / extent.x(), (kMaxPictureSide - top - bottom) / extent.y()});
+  layout.uiScale = u;
+  layout.pixelsPerMetre = ppm;
+  layout.plotLeft = std::round(left);
+  layout.plotTop = std::round(top);
+  layout.plotWidth = extent.x() * ppm;
+  layout.plotHeight = extent.y() * ppm;
+  layout.width = std::min(kMaxPictureSide, static_cast<int>(std::ceil(layout.plotLeft + layout.plotWidth + right)));
+  layout.height = std::min(kMaxPictureSide, static_cast<int>(std::ceil(layout.plotTop + layout.plotHeight + bottom)));
   return layout;
 }
 
@@ -748,3 +770,19 @@ RgbImage readPng(const std::filesystem::path& path) {
 }
 
 }  // namespace arplace::render
+
+// Under AddressSanitizer: fontconfig (loaded by Cairo's toy text API) keeps its configuration and
+// the font patterns Cairo caches for the life of the process, and LeakSanitizer reports them at
+// exit. Only allocations made inside libfontconfig are suppressed; a Cairo surface or context this
+// file forgot to destroy is still reported. Compiled only into sanitizer builds.
+#if defined(__SANITIZE_ADDRESS__)
+#define ARPLACE_RENDER_LSAN_HOOK 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ARPLACE_RENDER_LSAN_HOOK 1
+#endif
+#endif
+#ifdef ARPLACE_RENDER_LSAN_HOOK
+extern "C" const char* __lsan_default_suppressions();  // NOLINT(bugprone-reserved-identifier): the sanitizer's hook
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif

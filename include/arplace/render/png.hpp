@@ -68,6 +68,7 @@ struct PictureLayout {
   double pixelsPerMetre = 0.0;  ///< the scale actually used (after the 4000 px cap) [px/m]
   Vector2 worldMin = Vector2::Zero();  ///< world point at the plot's lower-left corner [m]
   Vector2 worldMax = Vector2::Zero();  ///< world point at the plot's upper-right corner [m]
+  double uiScale = 1.0;         ///< text, line and margin sizes relative to the default [1]
 
   /// Continuous pixel coordinates (x right, y down) of a world point [m].
   Vector2 toPixel(const Vector2& world) const;

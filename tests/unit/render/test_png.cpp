@@ -132,6 +132,9 @@ TEST(PngLayout, ScalesWithPixelsPerMetreAndIsCapped) {
   EXPECT_LT(c.pixelsPerMetre, 120.0);
   EXPECT_NEAR(c.plotWidth, 100.0 * c.pixelsPerMetre, 1e-6);
   EXPECT_NEAR(c.plotHeight, 40.0 * c.pixelsPerMetre, 1e-6);  // one scale for both axes
+  EXPECT_GT(c.uiScale, 1.0);  // text and lines grow with large pictures ...
+  EXPECT_LE(c.uiScale, 2.5);  // ... up to a bound
+  EXPECT_DOUBLE_EQ(a.uiScale, 1.0);
 }
 
 TEST(PngLayout, RejectsBadArguments) {
@@ -298,6 +301,25 @@ TEST_F(PngTest, SceneItemsAreDrawnAtTheirPlacesAndClipped) {
   EXPECT_GT(rim[2], rim[0]) << "robot outline";
   // Clipped: the out-of-grid table leaves the left margin white.
   expectNear(pixelAt(image, layout, {-0.45, 1.25}), kWhitePx, 0, "left margin");
+}
+
+TEST_F(PngTest, ParticlesAreDots) {
+  const Grid grid = rampGrid();
+  Scene scene;
+  scene.robot.pose = Pose2{0.3, 0.3, 0.0};
+  scene.robot.particles = {Particle{Vector2(1.45, 0.85), 1.0}, Particle{Vector2(1.75, 0.25), 0.5}};
+  Overlay overlay;
+  overlay.scene = &scene;
+  overlay.robotRadius = 0.1;
+  overlay.isobars.clear();
+  writeGridPng(grid, dir_ / "particles.png", ColorScale::Probability, overlay);
+  const RgbImage image = readPng(dir_ / "particles.png");
+  const PictureLayout layout = pictureLayout(grid.geometry(), 120, false);
+  for (const Particle& p : scene.robot.particles) {
+    const Rgb px = pixelAt(image, layout, p.position);
+    EXPECT_GT(px[2], px[1]) << "a blue dot on green-ish cells";
+    EXPECT_LT(int(px[0]) + int(px[1]) + int(px[2]), 400);
+  }
 }
 
 TEST_F(PngTest, NonFiniteSceneValuesDoNotBreakThePicture) {
