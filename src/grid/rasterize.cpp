@@ -71,39 +71,42 @@ void scanPolygon(const GridGeometry& g, std::span<const Vector2> polygon, const 
   const double ox = g.origin.x(), oy = g.origin.y();
   int rowMin = g.height, rowMax = 0;
   // Same vertex values and the same crossing formula (edge a = v[i], b = v[i-1]) as containsPoint.
+  // A vertex's row index is the first row whose centre is at or above it; an edge then crosses
+  // exactly the rows [min, max) of its two vertices' indices, which are those where
+  // (a.y <= yc) != (b.y <= yc).
+  const double ymargin = roundOffMargin(0.0, oy, invR);
+  auto rowIndex = [&](double y) {
+    int k = firstCentreEstimate(y, oy, invR, g.height, ymargin + 1e-12 * std::abs(y) * invR);
+    return k >= 0 ? k : firstCentreAtOrAfter(y, oy, r, invR, g.height);
+  };
   Vector2 b = polygon[n - 1] + offset;
+  int kb = rowIndex(b.y());
   for (std::size_t i = 0; i < n; ++i) {
     const Vector2 a = polygon[i] + offset;
-    if (a.y() != b.y()) {
-      const double ylo = std::min(a.y(), b.y()), yhi = std::max(a.y(), b.y());
-      // Rows with ylo <= centre < yhi: exactly those where (a.y <= yc) != (b.y <= yc).
-      const double ymargin = roundOffMargin(std::abs(ylo) + std::abs(yhi), oy, invR);
-      int lo = firstCentreEstimate(ylo, oy, invR, g.height, ymargin);
-      if (lo < 0) lo = firstCentreAtOrAfter(ylo, oy, r, invR, g.height);
-      int hi = firstCentreEstimate(yhi, oy, invR, g.height, ymargin);
-      if (hi < 0) hi = firstCentreAtOrAfter(yhi, oy, r, invR, g.height);
-      if (lo < hi) {
-        rowMin = std::min(rowMin, lo);
-        rowMax = std::max(rowMax, hi);
-        const double ex = b.x() - a.x(), ey = b.y() - a.y();
-        // The crossing in scaled x, t(iy) = t0 + iy * slope, by one multiply-add per row; only when
-        // it falls within round-off of a cell centre is it recomputed with containsPoint's exact
-        // expression and compared exactly.
-        const double slope = ex / ey;
-        const double ay = (oy - a.y()) * invR + 0.5;  // (centre y of row iy - a.y) / r = ay + iy
-        const double t0 = (a.x() - ox) * invR - 0.5 + ay * slope;
-        const double margin = roundOffMargin(std::abs(a.x()) + std::abs(b.x()), ox, invR) +
-                              1e-12 * std::abs(slope) * (std::abs(ay) + hi + std::abs(oy) * invR + 1.0);
-        for (int iy = lo; iy < hi; ++iy) {
-          int s = ceilEstimate(t0 + iy * slope, g.width, margin);
-          if (s < 0) s = firstCentreAtOrAfter(a.x() + (centre(oy, iy, r) - a.y()) * ex / ey, ox, r, invR, g.width);
-          std::int32_t& c = counts[iy];
-          buckets[static_cast<std::size_t>(iy) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>(c)] = s;
-          ++c;
-        }
+    const int ka = rowIndex(a.y());
+    if (ka != kb) {  // implies a.y != b.y
+      const int lo = std::min(ka, kb), hi = std::max(ka, kb);
+      rowMin = std::min(rowMin, lo);
+      rowMax = std::max(rowMax, hi);
+      const double ex = b.x() - a.x(), ey = b.y() - a.y();
+      // The crossing in scaled x, t(iy) = t0 + iy * slope, by one multiply-add per row; only when it
+      // falls within round-off of a cell centre is it recomputed with containsPoint's exact
+      // expression and compared exactly.
+      const double slope = ex / ey;
+      const double ay = (oy - a.y()) * invR + 0.5;  // (centre y of row iy - a.y) / r = ay + iy
+      const double t0 = (a.x() - ox) * invR - 0.5 + ay * slope;
+      const double margin = roundOffMargin(std::abs(a.x()) + std::abs(b.x()), ox, invR) +
+                            1e-12 * std::abs(slope) * (std::abs(ay) + hi + std::abs(oy) * invR + 1.0);
+      for (int iy = lo; iy < hi; ++iy) {
+        int s = ceilEstimate(t0 + iy * slope, g.width, margin);
+        if (s < 0) s = firstCentreAtOrAfter(a.x() + (centre(oy, iy, r) - a.y()) * ex / ey, ox, r, invR, g.width);
+        std::int32_t& c = counts[iy];
+        buckets[static_cast<std::size_t>(iy) * static_cast<std::size_t>(capacity) + static_cast<std::size_t>(c)] = s;
+        ++c;
       }
     }
     b = a;
+    kb = ka;
   }
   for (int iy = rowMin; iy < rowMax; ++iy) {
     const int c = counts[iy];
