@@ -45,6 +45,7 @@ constexpr double kMarginRight = 104.0;
 constexpr double kBarGap = 16.0;
 constexpr double kUiReferencePlot = 600.0;  // [px] plot side up to which the ui scale is 1
 constexpr double kMaxUiScale = 2.5;
+constexpr double kMinBarHeight = 120.0;  // [px] the colour bar may be taller than a flat plot
 constexpr double kBarWidth = 16.0;
 
 constexpr double kTickFont = 11.0;
@@ -547,7 +548,7 @@ void drawColourBar(cairo_t* cr, const PictureLayout& layout, ColorScale scale, c
   const double x = layout.plotLeft + layout.plotWidth + kBarGap * u;
   const double barWidth = kBarWidth * u;
   const double top = layout.plotTop;
-  const double height = layout.plotHeight;
+  const double height = std::max(layout.plotHeight, kMinBarHeight * u);  // readable next to flat grids
   const int rows = std::max(1, static_cast<int>(std::ceil(height)));
   for (int i = 0; i < rows; ++i) {
     const double t = 1.0 - (i + 0.5) / rows;  // top = high
@@ -671,7 +672,8 @@ PictureLayout pictureLayout(const GridGeometry& geometry, int pixelsPerMetre, bo
   layout.plotWidth = extent.x() * ppm;
   layout.plotHeight = extent.y() * ppm;
   layout.width = std::min(kMaxPictureSide, static_cast<int>(std::ceil(layout.plotLeft + layout.plotWidth + right)));
-  layout.height = std::min(kMaxPictureSide, static_cast<int>(std::ceil(layout.plotTop + layout.plotHeight + bottom)));
+  layout.height = std::min(kMaxPictureSide, static_cast<int>(std::ceil(
+                                                layout.plotTop + std::max(layout.plotHeight, kMinBarHeight * u) + bottom)));
   return layout;
 }
 

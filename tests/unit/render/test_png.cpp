@@ -137,6 +137,26 @@ TEST(PngLayout, ScalesWithPixelsPerMetreAndIsCapped) {
   EXPECT_DOUBLE_EQ(a.uiScale, 1.0);
 }
 
+TEST(PngLayout, FlatGridsKeepAReadableColourBar) {
+  GridGeometry flat;
+  flat.resolution = 0.05;
+  flat.width = 40;  // 2 m x 0.05 m
+  flat.height = 1;
+  const PictureLayout layout = pictureLayout(flat, 120);
+  EXPECT_NEAR(layout.plotHeight, 6.0, 1e-9);
+  EXPECT_GE(layout.height, layout.plotTop + 120.0);
+  Grid grid(flat, 0.5f);
+  const RgbImage image = [&] {
+    const std::string png = renderGridPng(grid, ColorScale::Probability, {}, 120);
+    const fs::path path = fs::temp_directory_path() / ("arplace_test_png_flat_" + std::to_string(::getpid()) + ".png");
+    std::ofstream(path, std::ios::binary) << png;
+    RgbImage decoded = readPng(path);
+    fs::remove(path);
+    return decoded;
+  }();
+  EXPECT_EQ(image.height, pictureLayout(flat, 120, false).height);
+}
+
 TEST(PngLayout, RejectsBadArguments) {
   EXPECT_THROW(pictureLayout(GridGeometry{}, 120), PreconditionError);  // empty
   EXPECT_THROW(pictureLayout(rampGrid().geometry(), 0), PreconditionError);
