@@ -1,0 +1,727 @@
+#include "arplace/io/scene_yaml.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/geometry/covariance.hpp"
+#include "arplace/geometry/polygon.hpp"
+#include "arplace/io/atomic_file.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace arplace::io {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Numbers as text
+
+// Shortest text that reads back to the same double; YAML spellings for the non-finite values.
+std::string formatNumber(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  char buf[400];
+  // Plain decimals for the magnitudes of scenes (0.0004, not 4e-04); exponents beyond them.
+  const double a = std::abs(v);
+  const auto res = (a == 0.0 || (a >= 1e-6 && a < 1e15))
+                       ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+enum class NumberParse { Ok, NotANumber, OutOfRange };
+
+// Parses a YAML 1.2 core-schema number (decimal, optional sign, optional exponent, .inf / .nan).
+NumberParse parseDouble(std::string_view text, double& out) {
+  std::string_view t = text;
+  bool negative = false;
+  if (!t.empty() && (t.front() == '+' || t.front() == '-')) {
+    negative = t.front() == '-';
+    t.remove_prefix(1);
+  }
+  if (t == ".inf" || t == ".Inf" || t == ".INF") {
+    out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    return NumberParse::Ok;
+  }
+  if (t == ".nan" || t == ".NaN" || t == ".NAN") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return NumberParse::Ok;
+  }
+  if (t.empty() || t.front() == '+' || t.front() == '-') return NumberParse::NotANumber;
+  double v = 0.0;
+  const auto res = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
+  if (res.ptr != t.data() + t.size()) return NumberParse::NotANumber;
+  if (res.ec == std::errc::result_out_of_range) return NumberParse::OutOfRange;
+  if (res.ec != std::errc()) return NumberParse::NotANumber;
+  out = negative ? -v : v;
+  return NumberParse::Ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+
+std::string quoteForMessage(const std::string& s) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
+  }
+  if (s.size() > kMax) out += "...";
+  return out + "'";
+}
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: return quoteForMessage(n.Scalar());
+    case YAML::NodeType::Sequence: return "a sequence of " + std::to_string(n.size()) + " entries";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+std::string location(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.is_null()) return "";
+  return " (line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1) + ")";
+}
+
+std::string join(std::string_view path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  return std::string(path) + "." + std::string(key);
+}
+
+std::string at(std::string_view path, std::size_t i) { return std::string(path) + "[" + std::to_string(i) + "]"; }
+
+class Reader {
+ public:
+  explicit Reader(std::string_view source) : source_(source) {}
+
+  std::string_view source() const { return source_; }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& problem, const YAML::Node& node) const {
+    throw InvalidInput(source_, field, problem + location(node));
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected a number, got " + describe(n), n);
+    if (!plainOrNumericTag(n)) fail(path, "expected a number, got the string " + describe(n), n);
+    double v = 0.0;
+    switch (parseDouble(n.Scalar(), v)) {
+      case NumberParse::NotANumber: fail(path, "expected a number, got " + describe(n), n);
+      case NumberParse::OutOfRange: fail(path, "number out of range: " + describe(n), n);
+      case NumberParse::Ok: break;
+    }
+    if (!std::isfinite(v)) fail(path, "not a finite number: " + describe(n), n);
+    return v;
+  }
+
+  // An integer in [lo, hi]; "3.0" and "1e3" are accepted, "3.5" is not.
+  std::int64_t integer(const YAML::Node& n, const std::string& path, std::int64_t lo, std::int64_t hi) const {
+    if (!n.IsScalar()) fail(path, "expected an integer, got " + describe(n), n);
+    if (!plainOrNumericTag(n)) fail(path, "expected an integer, got the string " + describe(n), n);
+    std::string_view t = n.Scalar();
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    std::int64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    bool ok = res.ec == std::errc() && res.ptr == t.data() + t.size();
+    if (!ok) {
+      double d = 0.0;
+      if (parseDouble(n.Scalar(), d) == NumberParse::Ok && std::isfinite(d) && d == std::floor(d) &&
+          std::abs(d) < 9.0e15) {
+        v = static_cast<std::int64_t>(d);
+        ok = true;
+      }
+    }
+    if (!ok) fail(path, "expected an integer, got " + describe(n), n);
+    if (v < lo || v > hi)
+      fail(path, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + describe(n),
+           n);
+    return v;
+  }
+
+  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected a non-negative integer, got " + describe(n), n);
+    if (!plainOrNumericTag(n)) fail(path, "expected a non-negative integer, got the string " + describe(n), n);
+    std::string_view t = n.Scalar();
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (res.ec == std::errc() && res.ptr == t.data() + t.size()) return v;
+    double d = 0.0;
+    if (parseDouble(n.Scalar(), d) == NumberParse::Ok && std::isfinite(d) && d == std::floor(d) && d >= 0.0 &&
+        d < 9.0e15)
+      return static_cast<std::uint64_t>(d);
+    fail(path, "expected a non-negative integer, got " + describe(n), n);
+  }
+
+  std::string string(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected a string, got " + describe(n), n);
+    return n.Scalar();
+  }
+
+  std::string name(const YAML::Node& n, const std::string& path) const {
+    std::string s = string(n, path);
+    if (s.empty()) fail(path, "must not be empty", n);
+    return s;
+  }
+
+  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsSequence()) fail(path, "expected a sequence, got " + describe(n), n);
+    std::vector<YAML::Node> out;
+    out.reserve(n.size());
+    for (const YAML::Node& e : n) out.push_back(e);
+    return out;
+  }
+
+  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path, std::size_t size,
+                                   const char* what) const {
+    std::vector<YAML::Node> out = sequence(n, path);
+    if (out.size() != size)
+      fail(path, std::string("expected ") + what + " (" + std::to_string(size) + " numbers), got " +
+                     std::to_string(out.size()) + " entries",
+           n);
+    return out;
+  }
+
+  Vector2 point(const YAML::Node& n, const std::string& path) const {
+    const auto s = sequence(n, path, 2, "[x, y]");
+    return {number(s[0], at(path, 0)), number(s[1], at(path, 1))};
+  }
+
+  Pose2 pose(const YAML::Node& n, const std::string& path) const {
+    const auto s = sequence(n, path, 3, "[x, y, yaw]");
+    return {number(s[0], at(path, 0)), number(s[1], at(path, 1)), normalizeAngle(number(s[2], at(path, 2)))};
+  }
+
+  double positive(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (!(v > 0.0)) fail(path, "must be > 0, got " + describe(n), n);
+    return v;
+  }
+
+  double nonNegative(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (v < 0.0) fail(path, "must be >= 0, got " + describe(n), n);
+    return v;
+  }
+
+  // A square matrix of numbers, rows as sequences; checks sizes in `allowed` and positive
+  // semi-definiteness.
+  Eigen::MatrixXd covariance(const YAML::Node& n, const std::string& path, std::initializer_list<int> allowed) const {
+    const auto rows = sequence(n, path);
+    const std::size_t r = rows.size();
+    std::vector<std::vector<YAML::Node>> cells;
+    for (std::size_t i = 0; i < r; ++i) {
+      cells.push_back(sequence(rows[i], at(path, i)));
+      if (cells[i].size() != cells[0].size())
+        fail(at(path, i),
+             "row has " + std::to_string(cells[i].size()) + " entries, row 0 has " + std::to_string(cells[0].size()),
+             rows[i]);
+    }
+    const std::size_t c = r == 0 ? 0 : cells[0].size();
+    bool sizeOk = false;
+    std::string sizes;
+    for (int k : allowed) {
+      sizeOk = sizeOk || (r == static_cast<std::size_t>(k) && c == static_cast<std::size_t>(k));
+      if (!sizes.empty()) sizes += " or ";
+      sizes += std::to_string(k) + "x" + std::to_string(k);
+    }
+    if (!sizeOk) fail(path, "must be " + sizes + ", got " + std::to_string(r) + "x" + std::to_string(c), n);
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+    for (std::size_t i = 0; i < r; ++i)
+      for (std::size_t j = 0; j < c; ++j)
+        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = number(cells[i][j], at(at(path, i), j));
+    try {
+      checkCovariance(m, source_, path);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string(e.what()) + location(n));
+    }
+    return m;
+  }
+
+ private:
+  // Quoted scalars ("1.5") and explicit string tags are strings, not numbers.
+  static bool plainOrNumericTag(const YAML::Node& n) {
+    const std::string& tag = n.Tag();
+    return tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+  }
+
+  std::string_view source_;
+};
+
+// The entries of one YAML map: keys checked to be unique, known strings.
+class MapView {
+ public:
+  MapView(const Reader& r, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
+      : reader_(r), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) reader_.fail(path_, "expected a map, got " + describe(node), node);
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) reader_.fail(path_, "field names must be strings, got " + describe(key), key);
+      const std::string& k = key.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), std::string_view(k)) == allowed.end()) {
+        std::string known;
+        for (std::string_view a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+        reader_.fail(join(path_, k), "unknown field (known fields: " + known + ")", key);
+      }
+      for (const auto& e : entries_)
+        if (e.first == k) reader_.fail(join(path_, k), "duplicate field", key);
+      entries_.emplace_back(k, it->second);
+    }
+  }
+
+  // The value of `key`; nullopt when absent or null (an optional field left empty).
+  std::optional<YAML::Node> get(std::string_view key) const {
+    for (const auto& e : entries_)
+      if (e.first == key && !e.second.IsNull()) return e.second;
+    return std::nullopt;
+  }
+
+  bool has(std::string_view key) const { return get(key).has_value(); }
+
+  YAML::Node require(std::string_view key) const {
+    for (const auto& e : entries_)
+      if (e.first == key) return e.second;
+    reader_.fail(join(path_, key), "missing field", node_);
+  }
+
+  std::string path(std::string_view key) const { return join(path_, key); }
+  const std::string& path() const { return path_; }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+void parseGrid(const Reader& r, const YAML::Node& n, GridSpec& grid) {
+  const MapView m(r, n, "grid", {"resolution", "bounds"});
+  if (auto v = m.get("resolution")) {
+    grid.resolution = r.number(*v, m.path("resolution"));
+    if (!(grid.resolution > 0.0 && grid.resolution <= 1.0))
+      r.fail(m.path("resolution"), "must be in (0, 1] m, got " + describe(*v), *v);
+  }
+  if (auto v = m.get("bounds")) {
+    const std::string p = m.path("bounds");
+    const auto s = r.sequence(*v, p, 4, "[xmin, ymin, xmax, ymax]");
+    std::array<double, 4> b{};
+    for (std::size_t i = 0; i < 4; ++i) b[i] = r.number(s[i], at(p, i));
+    if (!(b[0] < b[2])) r.fail(p, "xmin " + formatNumber(b[0]) + " must be < xmax " + formatNumber(b[2]), *v);
+    if (!(b[1] < b[3])) r.fail(p, "ymin " + formatNumber(b[1]) + " must be < ymax " + formatNumber(b[3]), *v);
+    grid.bounds = b;
+  }
+}
+
+void parseSamples(const Reader& r, const YAML::Node& n, SamplingSpec& samples) {
+  const MapView m(r, n, "samples", {"object", "seed"});
+  if (auto v = m.get("object")) samples.objectSamples = static_cast<int>(r.integer(*v, m.path("object"), 1, 100000));
+  if (auto v = m.get("seed")) samples.seed = r.unsignedInteger(*v, m.path("seed"));
+}
+
+void parseRobot(const Reader& r, const YAML::Node& n, RobotEstimate& robot) {
+  const MapView m(r, n, "robot", {"pose", "covariance", "particles"});
+  robot.pose = r.pose(m.require("pose"), m.path("pose"));
+  if (m.has("covariance") && m.has("particles"))
+    r.fail("robot", "give either covariance or particles, not both", n);
+  robot.covariance = Matrix3::Zero();
+  if (auto v = m.get("covariance")) {
+    const Eigen::MatrixXd c = r.covariance(*v, m.path("covariance"), {2, 3});
+    robot.covariance.topLeftCorner(c.rows(), c.cols()) = c;
+  }
+  if (auto v = m.get("particles")) {
+    const std::string p = m.path("particles");
+    const auto s = r.sequence(*v, p);
+    if (s.empty()) r.fail(p, "must list at least one particle [x, y, weight]", *v);
+    double total = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::string pi = at(p, i);
+      const auto e = r.sequence(s[i], pi, 3, "[x, y, weight]");
+      Particle particle;
+      particle.position = {r.number(e[0], at(pi, 0)), r.number(e[1], at(pi, 1))};
+      particle.weight = r.nonNegative(e[2], at(pi, 2));
+      total += particle.weight;
+      robot.particles.push_back(particle);
+    }
+    if (!(total > 0.0) || !std::isfinite(total))
+      r.fail(p, "weights must have a positive, finite sum, got " + formatNumber(total), *v);
+  }
+}
+
+Table parseTable(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const MapView m(r, n, path, {"name", "pose", "size", "polygon", "round", "height", "covariance"});
+  const std::string name = r.name(m.require("name"), m.path("name"));
+  const Pose2 pose = r.pose(m.require("pose"), m.path("pose"));
+  const int shapes = int(m.has("size")) + int(m.has("polygon")) + int(m.has("round"));
+  if (shapes == 0) r.fail(path, "needs one of size, polygon or round", n);
+  if (shapes > 1) r.fail(path, "give only one of size, polygon and round", n);
+  Table table;
+  if (const auto sizeNode = m.get("size")) {
+    const YAML::Node& v = *sizeNode;
+    const std::string p = m.path("size");
+    const auto s = r.sequence(v, p, 2, "[length, width]");
+    const double length = r.positive(s[0], at(p, 0));
+    const double width = r.positive(s[1], at(p, 1));
+    table = Table::rectangle(name, pose, length, width);
+  } else if (const auto polygonNode = m.get("polygon")) {
+    const YAML::Node& v = *polygonNode;
+    const std::string p = m.path("polygon");
+    const auto s = r.sequence(v, p);
+    if (s.size() < 3) r.fail(p, "a polygon needs at least 3 vertices, got " + std::to_string(s.size()), v);
+    Polygon outline;
+    for (std::size_t i = 0; i < s.size(); ++i) outline.push_back(r.point(s[i], at(p, i)));
+    if (!isSimplePolygon(outline))
+      r.fail(p, "not a simple polygon (edges cross or touch, or repeated vertices)", v);
+    const double area = signedArea(outline);
+    if (!(area > 0.0))
+      r.fail(p, "vertices are clockwise (signed area " + formatNumber(area) + "); list them counter-clockwise", v);
+    table.name = name;
+    table.pose = pose;
+    table.outline = std::move(outline);
+  } else if (const auto roundNode = m.get("round")) {
+    const YAML::Node& v = *roundNode;
+    const MapView rm(r, v, m.path("round"), {"radius", "sides"});
+    const double radius = r.positive(rm.require("radius"), rm.path("radius"));
+    const int sides = static_cast<int>(r.integer(rm.require("sides"), rm.path("sides"), 3, 1000));
+    table = Table::round(name, pose, radius, sides);
+  }
+  if (auto v = m.get("height")) table.height = r.positive(*v, m.path("height"));
+  if (auto v = m.get("covariance")) table.covariance = Matrix2(r.covariance(*v, m.path("covariance"), {2}));
+  return table;
+}
+
+Obstacle parseObstacle(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const MapView m(r, n, path, {"name", "pose", "size", "covariance"});
+  Obstacle o;
+  o.name = r.name(m.require("name"), m.path("name"));
+  o.pose = r.pose(m.require("pose"), m.path("pose"));
+  const std::string p = m.path("size");
+  const auto s = r.sequence(m.require("size"), p, 2, "[length, width]");
+  o.length = r.positive(s[0], at(p, 0));
+  o.width = r.positive(s[1], at(p, 1));
+  if (auto v = m.get("covariance")) o.covariance = Matrix2(r.covariance(*v, m.path("covariance"), {2}));
+  return o;
+}
+
+// Types are a map of arbitrary names to probabilities, kept in file order.
+void parseTypes(const Reader& r, const YAML::Node& n, const std::string& path, SceneObject& o) {
+  if (!n.IsMap()) r.fail(path, "expected a map of type: probability, got " + describe(n), n);
+  if (n.size() == 0) r.fail(path, "must name at least one type", n);
+  double total = 0.0;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const YAML::Node key = it->first;
+    if (!key.IsScalar() || key.Scalar().empty())
+      r.fail(path, "type names must be non-empty strings, got " + describe(key), key);
+    const std::string& type = key.Scalar();
+    const std::string p = path + "." + type;
+    for (const auto& e : o.types)
+      if (e.first == type) r.fail(p, "duplicate type", key);
+    const double prob = r.number(it->second, p);
+    if (prob < 0.0 || prob > 1.0) r.fail(p, "probability must be in [0, 1], got " + describe(it->second), it->second);
+    total += prob;
+    o.types.emplace_back(type, prob);
+  }
+  if (std::abs(total - 1.0) > 1e-6) r.fail(path, "probabilities must sum to 1, they sum to " + formatNumber(total), n);
+}
+
+SceneObject parseObject(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const MapView m(r, n, path, {"name", "on", "pose", "covariance", "types"});
+  SceneObject o;
+  o.name = r.name(m.require("name"), m.path("name"));
+  o.table = r.name(m.require("on"), m.path("on"));
+  {
+    const std::string p = m.path("pose");
+    const auto s = r.sequence(m.require("pose"), p, 3, "[x, y, yaw] (yaw may be null)");
+    o.position = {r.number(s[0], at(p, 0)), r.number(s[1], at(p, 1))};
+    if (!s[2].IsNull()) o.yaw = normalizeAngle(r.number(s[2], at(p, 2)));
+  }
+  o.covariance = Matrix3::Zero();
+  if (auto v = m.get("covariance")) {
+    const Eigen::MatrixXd c = r.covariance(*v, m.path("covariance"), {3, 2});
+    o.covariance.topLeftCorner(c.rows(), c.cols()) = c;
+  }
+  parseTypes(r, m.require("types"), m.path("types"), o);
+  return o;
+}
+
+void parseTask(const Reader& r, const YAML::Node& n, TaskWeights& task) {
+  const MapView m(r, n, "task", {"arms", "w_success", "w_time", "w_energy"});
+  if (auto v = m.get("arms")) {
+    const std::string p = m.path("arms");
+    const auto s = r.sequence(*v, p);
+    if (s.empty()) r.fail(p, "must name at least one arm (right, left)", *v);
+    task.arms.clear();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::string name = r.string(s[i], at(p, i));
+      const std::optional<Arm> arm = armFromString(name);
+      if (!arm) r.fail(at(p, i), "unknown arm " + describe(s[i]) + " (expected right or left)", s[i]);
+      if (std::find(task.arms.begin(), task.arms.end(), *arm) != task.arms.end())
+        r.fail(at(p, i), "duplicate arm " + describe(s[i]), s[i]);
+      task.arms.push_back(*arm);
+    }
+  }
+  if (auto v = m.get("w_success")) task.wSuccess = r.nonNegative(*v, m.path("w_success"));
+  if (auto v = m.get("w_time")) task.wTime = r.nonNegative(*v, m.path("w_time"));
+  if (auto v = m.get("w_energy")) task.wEnergy = r.nonNegative(*v, m.path("w_energy"));
+}
+
+Scene parseRoot(const Reader& r, const YAML::Node& root) {
+  if (!root.IsMap()) r.fail("", "expected a map of scene fields at the top level, got " + describe(root), root);
+  const MapView m(r, root, "",
+                  {"version", "grid", "samples", "robot", "tables", "obstacles", "objects", "failures", "task",
+                   "models", "put_down"});
+  Scene scene;
+  {
+    const YAML::Node v = m.require("version");
+    const std::int64_t version =
+        r.integer(v, "version", std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+    if (version != 1) r.fail("version", "unsupported version " + describe(v) + " (expected 1)", v);
+    scene.version = 1;
+  }
+  if (auto v = m.get("grid")) parseGrid(r, *v, scene.grid);
+  if (auto v = m.get("samples")) parseSamples(r, *v, scene.samples);
+  parseRobot(r, m.require("robot"), scene.robot);
+  if (auto v = m.get("tables")) {
+    const auto s = r.sequence(*v, "tables");
+    for (std::size_t i = 0; i < s.size(); ++i) scene.tables.push_back(parseTable(r, s[i], at("tables", i)));
+  }
+  if (auto v = m.get("obstacles")) {
+    const auto s = r.sequence(*v, "obstacles");
+    for (std::size_t i = 0; i < s.size(); ++i) scene.obstacles.push_back(parseObstacle(r, s[i], at("obstacles", i)));
+  }
+  if (auto v = m.get("objects")) {
+    const auto s = r.sequence(*v, "objects");
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::string p = at("objects", i);
+      scene.objects.push_back(parseObject(r, s[i], p));
+    }
+  }
+  if (auto v = m.get("failures")) {
+    const auto s = r.sequence(*v, "failures");
+    for (std::size_t i = 0; i < s.size(); ++i) scene.failures.push_back(r.point(s[i], at("failures", i)));
+  }
+  if (auto v = m.get("task")) parseTask(r, *v, scene.task);
+  if (auto v = m.get("models")) scene.models = r.name(*v, "models");
+  if (auto v = m.get("put_down")) scene.putDown = r.pose(*v, "put_down");
+  return scene;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+bool isNullWord(const std::string& s) { return s == "~" || s == "null" || s == "Null" || s == "NULL"; }
+
+// A YAML scalar that reads back to exactly `s` as a string: plain when safe, else double-quoted.
+std::string formatString(const std::string& s) {
+  const auto plainChar = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '/' || c == '-';
+  };
+  bool plain = !s.empty() && s.front() != '-' && !isNullWord(s);
+  for (char c : s) plain = plain && plainChar(c);
+  if (plain) return s;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out = "\"";
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string formatList(std::initializer_list<double> values) {
+  std::string out = "[";
+  for (double v : values) out += (out.size() > 1 ? ", " : "") + formatNumber(v);
+  return out + "]";
+}
+
+std::string formatPose(const Pose2& p) { return formatList({p.x, p.y, p.yaw}); }
+
+std::string formatMatrix(const Eigen::MatrixXd& m) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    out += i > 0 ? ", [" : "[";
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out += (j > 0 ? ", " : "") + formatNumber(m(i, j));
+    out += "]";
+  }
+  return out + "]";
+}
+
+// A 3x3 (x, y, yaw) covariance, written 2x2 when its yaw row and column are zero.
+std::string formatCovariance3(const Matrix3& c) {
+  const bool noYaw = c(2, 0) == 0.0 && c(2, 1) == 0.0 && c(2, 2) == 0.0 && c(0, 2) == 0.0 && c(1, 2) == 0.0;
+  if (noYaw) return formatMatrix(c.topLeftCorner<2, 2>());
+  return formatMatrix(c);
+}
+
+// The shortest shape spelling of a table outline that parses back to exactly the same vertices.
+std::string formatTableShape(const Table& t) {
+  const Polygon& o = t.outline;
+  if (o.size() == 4) {
+    const double length = 2.0 * o[1].x(), width = 2.0 * o[2].y();
+    if (length > 0.0 && width > 0.0 && std::isfinite(length) && std::isfinite(width) &&
+        centredRectangle(length, width) == o)
+      return "size: " + formatList({length, width});
+  }
+  if (o.size() >= 3 && o.size() <= 1000) {
+    const double r0 = o[0].norm();
+    for (double r : {r0, std::nextafter(r0, 0.0), std::nextafter(r0, std::numeric_limits<double>::infinity())})
+      if (r > 0.0 && std::isfinite(r) && regularPolygon(r, static_cast<int>(o.size())) == o)
+        return "round: {radius: " + formatNumber(r) + ", sides: " + std::to_string(o.size()) + "}";
+  }
+  std::string out = "polygon: [";
+  for (std::size_t i = 0; i < o.size(); ++i) out += (i > 0 ? ", " : "") + formatList({o[i].x(), o[i].y()});
+  return out + "]";
+}
+
+// yaml-cpp's LoadAll never ends on some inputs (a stray top-level ',' yields empty documents
+// forever), so documents are counted with a capped event pass, and only the first is loaded.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The single document of `text`. @throws InvalidInput for syntax errors, no document or several
+YAML::Node loadSingleDocument(const std::string& text, std::string_view source, const char* expected) {
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentCounter counter;
+    int documents = 0;
+    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
+    if (documents == 0) throw InvalidInput(source, "", std::string("empty document (expected ") + expected + ")");
+    if (documents > 1)
+      throw InvalidInput(source, "",
+                         "expected one YAML document, found more (a '---' separator, or a stray ',' at the top level)");
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null())
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
+    throw InvalidInput(source, "", "not valid YAML" + where + ": " + e.msg);
+  }
+}
+
+}  // namespace
+
+Scene parseScene(std::string_view yaml, std::string_view source) {
+  const Reader reader(source);
+  Scene scene;
+  try {
+    scene = parseRoot(reader, loadSingleDocument(std::string(yaml), source, "a scene map"));
+  } catch (const YAML::Exception& e) {
+    // Anything yaml-cpp throws while walking the tree is a malformed file too.
+    throw InvalidInput(source, "", std::string("malformed YAML: ") + e.what());
+  }
+  validateScene(scene, source);
+  return scene;
+}
+
+Scene loadScene(const std::filesystem::path& path) { return parseScene(readFile(path), path.string()); }
+
+std::string sceneToYaml(const Scene& scene) {
+  std::string y;
+  y += "# ARPlace scene (docs/scene-format.md)\n";
+  y += "version: " + std::to_string(scene.version) + "\n";
+  y += "grid: {resolution: " + formatNumber(scene.grid.resolution);
+  if (scene.grid.bounds) {
+    const auto& b = *scene.grid.bounds;
+    y += ", bounds: " + formatList({b[0], b[1], b[2], b[3]});
+  }
+  y += "}\n";
+  y += "samples: {object: " + std::to_string(scene.samples.objectSamples) +
+       ", seed: " + std::to_string(scene.samples.seed) + "}\n";
+
+  y += "robot:\n  pose: " + formatPose(scene.robot.pose) + "\n";
+  if (scene.robot.particles.empty()) {
+    y += "  covariance: " + formatCovariance3(scene.robot.covariance) + "\n";
+  } else {
+    y += "  particles:\n";
+    for (const Particle& p : scene.robot.particles)
+      y += "    - " + formatList({p.position.x(), p.position.y(), p.weight}) + "\n";
+  }
+
+  y += scene.tables.empty() ? "tables: []\n" : "tables:\n";
+  for (const Table& t : scene.tables) {
+    y += "  - name: " + formatString(t.name) + "\n";
+    y += "    pose: " + formatPose(t.pose) + "\n";
+    y += "    " + formatTableShape(t) + "\n";
+    y += "    height: " + formatNumber(t.height) + "\n";
+    if (t.covariance) y += "    covariance: " + formatMatrix(*t.covariance) + "\n";
+  }
+
+  y += scene.obstacles.empty() ? "obstacles: []\n" : "obstacles:\n";
+  for (const Obstacle& o : scene.obstacles) {
+    y += "  - {name: " + formatString(o.name) + ", pose: " + formatPose(o.pose) +
+         ", size: " + formatList({o.length, o.width});
+    if (o.covariance) y += ", covariance: " + formatMatrix(*o.covariance);
+    y += "}\n";
+  }
+
+  y += scene.objects.empty() ? "objects: []\n" : "objects:\n";
+  for (const SceneObject& o : scene.objects) {
+    y += "  - name: " + formatString(o.name) + "\n";
+    y += "    on: " + formatString(o.table) + "\n";
+    y += "    pose: [" + formatNumber(o.position.x()) + ", " + formatNumber(o.position.y()) + ", " +
+         (o.yaw ? formatNumber(*o.yaw) : std::string("null")) + "]\n";
+    y += "    covariance: " + formatCovariance3(o.covariance) + "\n";
+    y += "    types: {";
+    for (std::size_t i = 0; i < o.types.size(); ++i)
+      y += (i > 0 ? ", " : "") + formatString(o.types[i].first) + ": " + formatNumber(o.types[i].second);
+    y += "}\n";
+  }
+
+  y += "failures: [";
+  for (std::size_t i = 0; i < scene.failures.size(); ++i)
+    y += (i > 0 ? ", " : "") + formatList({scene.failures[i].x(), scene.failures[i].y()});
+  y += "]\n";
+
+  y += "task: {arms: [";
+  for (std::size_t i = 0; i < scene.task.arms.size(); ++i)
+    y += (i > 0 ? ", " : "") + std::string(toString(scene.task.arms[i]));
+  y += "], w_success: " + formatNumber(scene.task.wSuccess) + ", w_time: " + formatNumber(scene.task.wTime) +
+       ", w_energy: " + formatNumber(scene.task.wEnergy) + "}\n";
+  y += "models: " + formatString(scene.models) + "\n";
+  if (scene.putDown) y += "put_down: " + formatPose(*scene.putDown) + "\n";
+  return y;
+}
+
+std::filesystem::path modelsDirectory(const Scene& scene, const std::filesystem::path& scenePath) {
+  const std::filesystem::path models(scene.models.empty() ? std::string("../models") : scene.models);
+  if (models.is_absolute()) return models;
+  return scenePath.parent_path() / models;
+}
+
+}  // namespace arplace::io
