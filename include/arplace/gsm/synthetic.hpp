@@ -70,6 +70,7 @@ struct B21rRegionSpec {
   double march = 0.005;             ///< ray march step [m]
   double bisection = 0.001;         ///< final ray resolution [m]
   double energyToKeep = 0.99;       ///< PDM energy
+  double minArea = 0.01;            ///< smallest boundary area that counts as a boundary [m^2]
 };
 
 /// The spec of the shipped "side" or "top" family. @throws PreconditionError for other grasps
@@ -101,5 +102,21 @@ GeneralizedSuccessModel syntheticB21rModel(const std::string& grasp);
 
 /// Like syntheticB21rModel(spec.grasp) for any spec (used by tests and the generator).
 GeneralizedSuccessModel syntheticB21rModel(const B21rRegionSpec& spec);
+
+/// How well a synthetic model reproduces its analytic family at the sampling-grid poses inside its
+/// domain (the training poses). Distances between corresponding landmarks [m].
+struct SyntheticFitReport {
+  int poses = 0;                 ///< grid poses inside the domain with an analytic boundary
+  int missing = 0;               ///< of those, poses where the model has no boundary
+  double meanError = 0.0;        ///< mean over poses and landmarks of |model - analytic|
+  double projectionError = 0.0;  ///< the same for the PDM projection alone (no regression)
+  double worstPoseError = 0.0;   ///< largest per-pose mean landmark error
+  double worstDx = 0.0, worstDpsi = 0.0;  ///< the features of that pose [m, rad]
+  double worstLandmarkError = 0.0;        ///< largest single landmark error
+  double maxDxRob = -1e300;      ///< largest dx_rob of any reconstructed landmark [m]
+};
+
+/// Compares `model` with the analytic boundaries of `spec` at the spec's grid poses in the domain.
+SyntheticFitReport measureSyntheticFit(const GeneralizedSuccessModel& model, const B21rRegionSpec& spec);
 
 }  // namespace arplace
