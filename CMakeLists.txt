@@ -49,7 +49,7 @@ file(GLOB ARPLACE_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
 add_library(arplace_render ${ARPLACE_RENDER_SOURCES})
 add_library(arplace::render ALIAS arplace_render)
 set_target_properties(arplace_render PROPERTIES EXPORT_NAME render)
-target_link_libraries(arplace_render PUBLIC arplace PRIVATE PkgConfig::CAIRO)
+target_link_libraries(arplace_render PUBLIC arplace PRIVATE PkgConfig::CAIRO arplace_io)
 arplace_set_warnings(arplace_render)
 
 foreach(t arplace arplace_io arplace_render)

@@ -43,35 +43,64 @@ double signedArea(std::span<const Vector2> polygon) {
   return 0.5 * twice;
 }
 
+namespace {
+
+// True when edges i and j (i != j) of a polygon with n >= 3 vertices conflict: non-adjacent edges
+// that share a point, or adjacent edges that fold back onto each other.
+bool edgesConflict(std::span<const Vector2> polygon, std::size_t i, std::size_t j) {
+  const std::size_t n = polygon.size();
+  const Vector2& a = polygon[i];
+  const Vector2& b = polygon[(i + 1) % n];
+  const Vector2& c = polygon[j];
+  const Vector2& d = polygon[(j + 1) % n];
+  if (std::max(c.y(), d.y()) < std::min(a.y(), b.y()) || std::min(c.y(), d.y()) > std::max(a.y(), b.y()) ||
+      std::max(c.x(), d.x()) < std::min(a.x(), b.x()) || std::min(c.x(), d.x()) > std::max(a.x(), b.x()))
+    return false;
+  const bool jFollows = j == (i + 1) % n, iFollows = i == (j + 1) % n;
+  if (jFollows || iFollows) {
+    // Adjacent edges share one vertex; they must not overlap beyond it (collinear fold-back). In a
+    // triangle every pair is adjacent both ways; one shared vertex suffices to check.
+    const Vector2& shared = jFollows ? b : a;
+    const Vector2& other1 = jFollows ? a : b;
+    const Vector2& other2 = jFollows ? d : c;
+    return orientation(other1, shared, other2) == 0 && (other1 - shared).dot(other2 - shared) > 0.0;
+  }
+  return segmentsTouch(a, b, c, d);
+}
+
+}  // namespace
+
 bool isSimplePolygon(std::span<const Vector2> polygon) {
   const std::size_t n = polygon.size();
   if (n < 3) return false;
-  for (const Vector2& p : polygon)
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vector2& a = polygon[i];
-    const Vector2& b = polygon[(i + 1) % n];
-    if (a == b) return false;  // degenerate edge
-    const double minX = std::min(a.x(), b.x()), maxX = std::max(a.x(), b.x());
-    const double minY = std::min(a.y(), b.y()), maxY = std::max(a.y(), b.y());
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vector2& c = polygon[j];
-      const Vector2& d = polygon[(j + 1) % n];
-      // Bounding-box rejection first: most pairs of a boundary's edges are far apart.
-      if (std::max(c.x(), d.x()) < minX || std::min(c.x(), d.x()) > maxX || std::max(c.y(), d.y()) < minY ||
-          std::min(c.y(), d.y()) > maxY)
-        continue;
-      const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
-      if (adjacent) {
-        // Adjacent edges share one vertex; they must not overlap beyond it (collinear fold-back).
-        const Vector2& shared = (j == i + 1) ? b : a;
-        const Vector2& other1 = (j == i + 1) ? a : b;
-        const Vector2& other2 = (j == i + 1) ? d : c;
-        if (orientation(other1, shared, other2) == 0 && (other1 - shared).dot(other2 - shared) > 0.0) return false;
-        continue;
-      }
-      if (segmentsTouch(a, b, c, d)) return false;
-    }
+    const Vector2& p = polygon[i];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
+    if (p == polygon[(i + 1) % n]) return false;  // degenerate edge
+  }
+  constexpr std::size_t kSweepMax = 64;
+  if (n > kSweepMax) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (edgesConflict(polygon, i, j)) return false;
+    return true;
+  }
+  // Sweep along x: edges sorted by their smallest x; an edge is only tested against the edges that
+  // start before it ends. A boundary's edge overlaps a handful of others in x, not all n.
+  std::size_t order[kSweepMax];
+  double minX[kSweepMax], maxX[kSweepMax];
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x0 = polygon[i].x(), x1 = polygon[(i + 1) % n].x();
+    minX[i] = std::min(x0, x1);
+    maxX[i] = std::max(x0, x1);
+    std::size_t k = i;
+    for (; k > 0 && minX[order[k - 1]] > minX[i]; --k) order[k] = order[k - 1];
+    order[k] = i;
+  }
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t i = order[a];
+    for (std::size_t b = a + 1; b < n && minX[order[b]] <= maxX[i]; ++b)
+      if (edgesConflict(polygon, i, order[b])) return false;
   }
   return true;
 }

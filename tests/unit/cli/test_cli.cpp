@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code = -1;
   std::string out;
   std::string err;
@@ -26,10 +26,10 @@ struct Run {
 const std::string kCli = ARPLACE_CLI;
 const fs::path kSource = ARPLACE_SOURCE_DIR;
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
   const fs::path errFile = fs::temp_directory_path() / ("arplace_cli_err_" + std::to_string(::getpid()));
   const std::string cmd = kCli + " " + args + " 2>" + errFile.string();
-  Run r;
+  CliRun r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
   std::size_t n;
@@ -78,7 +78,7 @@ class Cli : public ::testing::Test {
 
 TEST_F(Cli, HelpExitsZeroForTheProgramAndEverySubcommand) {
   for (const char* args : {"--help", "query --help", "bench --help"}) {
-    const Run r = run(args);
+    const CliRun r = run(args);
     EXPECT_EQ(r.code, 0) << args;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << args << ": " << r.out;
   }
@@ -93,7 +93,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 
 TEST_F(Cli, QueryWritesJsonGridAndPicture) {
   const fs::path json = dir_ / "r.json", grid = dir_ / "g.json", png = dir_ / "p.png";
-  const Run r = run("query " + scene() + " --object cup1 --json " + json.string() + " --grid " + grid.string() +
+  const CliRun r = run("query " + scene() + " --object cup1 --json " + json.string() + " --grid " + grid.string() +
                     " --png " + png.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
@@ -116,13 +116,15 @@ TEST_F(Cli, QueryWritesJsonGridAndPicture) {
 }
 
 TEST_F(Cli, JsonToStdout) {
-  const Run r = run("query " + scene() + " --object cup1 --json -");
+  const CliRun r = run("query " + scene() + " --object cup1 --json -");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NO_THROW((void)nlohmann::json::parse(r.out));
+  nlohmann::json j;
+  EXPECT_NO_THROW(j = nlohmann::json::parse(r.out));
+  EXPECT_TRUE(j.contains("best"));
 }
 
 TEST_F(Cli, MissingSceneFileExitsTwoNamingTheFile) {
-  const Run r = run("query " + (dir_ / "nope.scene.yaml").string() + " --object cup1");
+  const CliRun r = run("query " + (dir_ / "nope.scene.yaml").string() + " --object cup1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("nope.scene.yaml"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -131,7 +133,7 @@ TEST_F(Cli, MissingSceneFileExitsTwoNamingTheFile) {
 TEST_F(Cli, BadSceneFieldExitsTwoNamingFileAndFieldAndWritesNothing) {
   replaceInScene("resolution: 0.05", "resolution: -0.05");
   const fs::path json = dir_ / "r.json";
-  const Run r = run("query " + scene() + " --object cup1 --json " + json.string());
+  const CliRun r = run("query " + scene() + " --object cup1 --json " + json.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("kitchen.scene.yaml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("grid.resolution"), std::string::npos) << r.err;
@@ -139,14 +141,14 @@ TEST_F(Cli, BadSceneFieldExitsTwoNamingFileAndFieldAndWritesNothing) {
 }
 
 TEST_F(Cli, UnknownObjectExitsTwo) {
-  const Run r = run("query " + scene() + " --object teapot");
+  const CliRun r = run("query " + scene() + " --object teapot");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("teapot"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, BrokenModelExitsThreeNamingTheModelFile) {
   std::ofstream(dir_ / "models" / "side_right.gsm.json") << "{\"format\": \"arplace-gsm\", \"version\": 2}";
-  const Run r = run("query " + scene() + " --object cup1");
+  const CliRun r = run("query " + scene() + " --object cup1");
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("side_right.gsm.json"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("version"), std::string::npos) << r.err;
@@ -154,7 +156,7 @@ TEST_F(Cli, BrokenModelExitsThreeNamingTheModelFile) {
 
 TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
   const fs::path json = dir_ / "b.json";
-  const Run r = run("bench --runs 3 --json " + json.string());
+  const CliRun r = run("bench --runs 3 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
   int overall = 0;

@@ -195,3 +195,69 @@ TEST(MirrorAcrossXAxis, KeepsCounterClockwiseAndArea) {
 
 }  // namespace
 }  // namespace arplace
+
+namespace arplace {
+namespace {
+
+// Reference: every pair of edges, without the sweep.
+bool isSimpleBruteForce(const Polygon& p) {
+  const std::size_t n = p.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (p[i] == p[(i + 1) % n]) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      if (i == j) continue;
+      const Vector2 a = p[i], b = p[(i + 1) % n], c = p[j], d = p[(j + 1) % n];
+      auto cross = [](const Vector2& u, const Vector2& v) { return u.x() * v.y() - u.y() * v.x(); };
+      const bool jFollows = j == (i + 1) % n;
+      if (jFollows) {
+        if (cross(b - a, d - b) == 0.0 && (a - b).dot(d - b) > 0.0) return false;
+        continue;
+      }
+      if (i == (j + 1) % n) continue;  // checked as (j, i)
+      // Closed segments share a point: solve by orientation signs.
+      auto orient = [&](const Vector2& o, const Vector2& q, const Vector2& r) {
+        const double v = cross(q - o, r - o);
+        return (v > 0) - (v < 0);
+      };
+      auto on = [](const Vector2& s0, const Vector2& s1, const Vector2& q) {
+        return std::min(s0.x(), s1.x()) <= q.x() && q.x() <= std::max(s0.x(), s1.x()) &&
+               std::min(s0.y(), s1.y()) <= q.y() && q.y() <= std::max(s0.y(), s1.y());
+      };
+      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+      if ((o1 != o2 && o3 != o4) || (o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) ||
+          (o3 == 0 && on(c, d, a)) || (o4 == 0 && on(c, d, b)))
+        return false;
+    }
+  return true;
+}
+
+TEST(PolygonSweep, AgreesWithEveryPairTestingOnRandomPolygons) {
+  // Random polygons on a coarse lattice produce many touching, collinear and crossing cases; sizes
+  // above 64 vertices take the pairwise path.
+  std::mt19937_64 rng(99);
+  int simple = 0, nonSimple = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = 3 + static_cast<int>(rng() % (trial % 10 == 0 ? 80 : 22));
+    Polygon p;
+    const bool star = trial % 2 == 0;
+    for (int i = 0; i < n; ++i) {
+      if (star) {
+        const double a = 2.0 * kPi * i / n + 0.2 * std::uniform_real_distribution<double>(-1, 1)(rng);
+        const double r = 0.5 + 0.5 * std::uniform_real_distribution<double>(0, 1)(rng);
+        p.emplace_back(std::round(20 * r * std::cos(a)) / 20, std::round(20 * r * std::sin(a)) / 20);
+      } else {
+        p.emplace_back(static_cast<double>(rng() % 7), static_cast<double>(rng() % 7));
+      }
+    }
+    const bool expected = isSimpleBruteForce(p);
+    ASSERT_EQ(isSimplePolygon(p), expected) << "trial " << trial << " n " << n;
+    (expected ? simple : nonSimple)++;
+  }
+  EXPECT_GT(simple, 500);
+  EXPECT_GT(nonSimple, 500);
+}
+
+}  // namespace
+}  // namespace arplace

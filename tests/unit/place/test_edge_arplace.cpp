@@ -3,6 +3,7 @@
 
 #include "arplace/grid/contour.hpp"
 #include "arplace/grid/resample.hpp"
+#include "arplace/place/sampling.hpp"
 #include "support/worlds.hpp"
 
 #include <gtest/gtest.h>
