@@ -82,6 +82,18 @@ TEST(CatalogYaml, ShippedCatalogParses) {
   for (std::size_t n = 0; n <= text.size(); ++n) expectParsesOrInvalidInput(text.substr(0, n));
 }
 
+// The shipped catalog names the shipped models, and their grasps and arms match.
+TEST(CatalogYaml, ShippedCatalogLoadsTheShippedModels) {
+  const ModelCatalog c = loadCatalog(std::filesystem::path(ARPLACE_SOURCE_DIR) / "models");
+  ASSERT_NE(c.find("side", Arm::Right), nullptr);
+  ASSERT_NE(c.find("top", Arm::Right), nullptr);
+  EXPECT_EQ(c.find("side", Arm::Left), nullptr);  // mirrored from the right arm
+  EXPECT_TRUE(c.find("side", Arm::Right)->usesYaw());
+  EXPECT_FALSE(c.find("top", Arm::Right)->usesYaw());
+  for (const auto& [type, grasps] : c.typeGrasps)
+    for (const std::string& g : grasps) EXPECT_NE(c.find(g, Arm::Right), nullptr) << type << " " << g;
+}
+
 struct Mutation {
   std::string from, to, field, problem;
 };
