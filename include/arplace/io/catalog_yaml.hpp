@@ -10,7 +10,9 @@
 namespace arplace::io {
 
 /// Parses catalog YAML text without loading models (models map left empty); model paths are
-/// returned in `modelFiles` as grasp -> arm -> path relative to the catalog.
+/// returned in `modelFiles` (when not null) as grasp -> arm -> path relative to the catalog.
+/// Checks: robot_radius finite and > 0; every grasp names a right and/or left model file; every
+/// type lists distinct grasps that exist; no unknown or duplicate fields (docs/scene-format.md).
 /// @throws arplace::InvalidInput naming source and field
 ModelCatalog parseCatalog(std::string_view yaml, std::string_view source,
                           std::map<std::string, std::map<Arm, std::string>>* modelFiles);

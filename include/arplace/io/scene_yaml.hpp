@@ -10,17 +10,23 @@
 
 namespace arplace::io {
 
-/// Parses a scene from YAML text; `source` names the file in error messages.
+/// Parses a scene from YAML text; `source` names the file in error messages. Strict: unknown or
+/// duplicate fields, quoted numbers and more than one document are errors; optional fields take
+/// the defaults of docs/scene-format.md. Ends with validateScene.
 /// @throws arplace::InvalidInput naming source, field (dotted path, e.g. "objects[0].covariance")
-///         and problem: not YAML, unknown version, missing or ill-typed fields, wrong matrix
-///         sizes, non-finite numbers, covariances not PSD, type beliefs not summing to 1, ...
+///         and problem, with the YAML line and column where known: not YAML, unknown version,
+///         missing or ill-typed fields, wrong matrix sizes, non-finite numbers, covariances not
+///         PSD, type beliefs not summing to 1, ... No yaml-cpp exception escapes.
 Scene parseScene(std::string_view yaml, std::string_view source);
 /// Reads and parses a scene file. @throws arplace::InvalidInput
 Scene loadScene(const std::filesystem::path& path);
-/// YAML text of a scene that parseScene reads back to an equal scene.
+/// YAML text of a scene that parseScene reads back to an equal scene (bit for bit: numbers in
+/// their shortest round-trip form). Every field is written.
 std::string sceneToYaml(const Scene& scene);
 
-/// The directory named by the scene's `models` field, resolved relative to the scene file.
+/// The directory named by the scene's `models` field ("../models" when empty), resolved relative
+/// to the directory of `scenePath`; absolute paths are returned as they are. Not normalised
+/// ("scenes/../models"), so symbolic links resolve as the file system does.
 std::filesystem::path modelsDirectory(const Scene& scene, const std::filesystem::path& scenePath);
 
 }  // namespace arplace::io

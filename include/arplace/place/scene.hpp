@@ -28,7 +28,9 @@ struct Particle {
 struct RobotEstimate {
   Pose2 pose;                              ///< mean pose in W
   Matrix3 covariance = Matrix3::Zero();    ///< (x, y, yaw); from a 2x2 the yaw entries are 0
-  std::vector<Particle> particles;         ///< when non-empty, used instead of the covariance
+  /// When non-empty, used instead of the covariance (which must then be zero); weights are
+  /// relative (>= 0, positive sum).
+  std::vector<Particle> particles;
 };
 
 /// A rectangle the base must not overlap (DESIGN.md §4 `obstacles`).
@@ -46,8 +48,9 @@ struct SceneObject {
   std::string table;                     ///< name of the table it stands on
   Vector2 position = Vector2::Zero();    ///< world (x, y) [m]
   std::optional<double> yaw;             ///< world yaw [rad]; nullopt = uniform over (-pi, pi]
-  Matrix3 covariance = Matrix3::Zero();  ///< (x, y, yaw); yaw entries ignored when yaw is unknown
-  std::vector<std::pair<std::string, double>> types;  ///< belief over types, sums to 1
+  /// (x, y, yaw); yaw entries ignored when yaw is unknown; from a 2x2 in the file they are 0
+  Matrix3 covariance = Matrix3::Zero();
+  std::vector<std::pair<std::string, double>> types;  ///< belief over types, sums to 1, file order
 };
 
 /// The task's importance weights (dissertation 6.2).
