@@ -58,7 +58,7 @@ fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DARPLACE_BUILD_FUZZ=ON -DARPLACE_BUILD_TESTS=OFF -DARPLACE_BUILD_BENCH=OFF -DARPLACE_BUILD_APPS=OFF
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@set -e; for f in gsm_json scene_yaml catalog_yaml grid_json; do \
+	@set -eo pipefail; for f in gsm_json scene_yaml catalog_yaml grid_json; do \
 	  corpus=$(FUZZ_BUILD)/corpus_$$f; mkdir -p $$corpus; \
 	  cp tests/fuzz/seeds/$$f/* $$corpus/ 2>/dev/null || true; \
 	  echo "fuzzing $$f for $(FUZZ_SECONDS) s"; \
