@@ -264,7 +264,17 @@ GeneralizedSuccessModel fitB21r(const B21rRegionSpec& spec, const std::vector<do
 }  // namespace
 
 GeneralizedSuccessModel syntheticB21rModel(const std::string& grasp) {
-  return syntheticB21rModel(b21rRegionSpec(grasp));
+  // Building the side model takes a few hundred milliseconds; tests and benchmarks ask for it
+  // often. The result is deterministic, so each is built once (thread-safe static) and copied.
+  if (grasp == "side") {
+    static const GeneralizedSuccessModel side = syntheticB21rModel(b21rRegionSpec("side"));
+    return side;
+  }
+  if (grasp == "top") {
+    static const GeneralizedSuccessModel top = syntheticB21rModel(b21rRegionSpec("top"));
+    return top;
+  }
+  return syntheticB21rModel(b21rRegionSpec(grasp));  // throws PreconditionError
 }
 
 GeneralizedSuccessModel syntheticB21rModel(const B21rRegionSpec& spec) {

@@ -96,11 +96,12 @@ std::optional<Polygon> b21rAnalyticBoundary(const B21rRegionSpec& spec, double d
 /// or not a simple CCW polygon are skipped, the domain box is shrunk until every training pose in it
 /// has a boundary (docs/model-format.md gives the rule and the resulting boxes), and the PDM
 /// (energy 0.99) and the degree-2 regression of pdm.hpp are fitted to the boundaries inside the
-/// domain, like a learned model. Deterministic.
+/// domain, like a learned model. Deterministic; each of the two is built once per process and
+/// copied on later calls.
 /// @throws PreconditionError for a grasp other than "side" or "top"
 GeneralizedSuccessModel syntheticB21rModel(const std::string& grasp);
 
-/// Like syntheticB21rModel(spec.grasp) for any spec (used by tests and the generator).
+/// Like syntheticB21rModel(spec.grasp) for any spec, built afresh (used by tests and the generator).
 GeneralizedSuccessModel syntheticB21rModel(const B21rRegionSpec& spec);
 
 /// How well a synthetic model reproduces its analytic family at the sampling-grid poses inside its

@@ -162,8 +162,9 @@ TEST(GsmSynthetic, AnalyticLandmarksLieOnTheRegionBoundary) {
 class B21rModels : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    side_ = new GeneralizedSuccessModel(syntheticB21rModel("side"));
-    top_ = new GeneralizedSuccessModel(syntheticB21rModel("top"));
+    // Built afresh from the spec (not the cached copy), so these tests check the code as it runs.
+    side_ = new GeneralizedSuccessModel(syntheticB21rModel(b21rRegionSpec("side")));
+    top_ = new GeneralizedSuccessModel(syntheticB21rModel(b21rRegionSpec("top")));
   }
   static void TearDownTestSuite() {
     delete side_;
@@ -176,6 +177,16 @@ class B21rModels : public ::testing::Test {
   static inline GeneralizedSuccessModel* side_ = nullptr;
   static inline GeneralizedSuccessModel* top_ = nullptr;
 };
+
+TEST_F(B21rModels, TheCachedCopiesEqualAFreshBuild) {
+  const GeneralizedSuccessModel cached = syntheticB21rModel("side");
+  EXPECT_EQ(cached.mean, side().mean);
+  EXPECT_EQ(cached.modes, side().modes);
+  EXPECT_EQ(cached.coefficients, side().coefficients);
+  EXPECT_EQ(cached.domain, side().domain);
+  EXPECT_EQ(syntheticB21rModel("top").coefficients, top().coefficients);
+  EXPECT_THROW(syntheticB21rModel("pinch"), PreconditionError);
+}
 
 TEST_F(B21rModels, AreValidAndLabelledSynthetic) {
   for (const GeneralizedSuccessModel* m : {&side(), &top()}) {
@@ -199,7 +210,7 @@ TEST_F(B21rModels, AreValidAndLabelledSynthetic) {
 }
 
 TEST_F(B21rModels, SameCallSameModel) {
-  const GeneralizedSuccessModel again = syntheticB21rModel("top");
+  const GeneralizedSuccessModel again = syntheticB21rModel(b21rRegionSpec("top"));  // built afresh
   EXPECT_EQ(again.mean, top().mean);
   EXPECT_EQ(again.modes, top().modes);
   EXPECT_EQ(again.coefficients, top().coefficients);
