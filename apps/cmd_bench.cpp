@@ -53,4 +53,6 @@ Runner addBenchCommand(CLI::App& app) {
   return [args] { return runBench(*args); };
 }
 
+const CommandRegistration registration{"bench", addBenchCommand};
+
 }  // namespace arplace::cli

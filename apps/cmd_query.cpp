@@ -118,4 +118,6 @@ Runner addQueryCommand(CLI::App& app) {
   return [args] { return runQuery(*args); };
 }
 
+const CommandRegistration registration{"query", addQueryCommand};
+
 }  // namespace arplace::cli

@@ -5,21 +5,29 @@
 
 #include "arplace/error.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <string>
+
+namespace arplace::cli {
+std::vector<CommandEntry>& commandRegistry() {
+  static std::vector<CommandEntry> registry;
+  return registry;
+}
+}  // namespace arplace::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"arplace: Action-Related Places, where a mobile manipulator should stand to grasp"};
   app.require_subcommand(1);
   std::map<CLI::App*, arplace::cli::Runner> runners;
-  auto add = [&](arplace::cli::Runner (*adder)(CLI::App&)) {
+  std::vector<arplace::cli::CommandEntry> entries = arplace::cli::commandRegistry();
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  for (const arplace::cli::CommandEntry& entry : entries) {
     const std::size_t before = app.get_subcommands({}).size();
-    arplace::cli::Runner runner = adder(app);
+    arplace::cli::Runner runner = entry.add(app);
     runners[app.get_subcommands({}).at(before)] = std::move(runner);
-  };
-  add(arplace::cli::addQueryCommand);
-  add(arplace::cli::addBenchCommand);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,11 @@ add_executable(arplace_tests ${ARPLACE_TEST_SOURCES})
 target_include_directories(arplace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arplace_tests PRIVATE arplace::arplace arplace::io arplace::render GTest::gtest GTest::gmock GTest::gtest_main
   nlohmann_json::nlohmann_json)
+foreach(optional arplace_learn arplace_sim)
+  if(TARGET ${optional})
+    target_link_libraries(arplace_tests PRIVATE ${optional})
+  endif()
+endforeach()
 if(TARGET arplace_cli)
   add_dependencies(arplace_tests arplace_cli)  # tests/unit/cli runs the real program
 endif()
