@@ -27,7 +27,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # Core library: geometry, grids, models, ARPlace computation. Depends on Eigen only.
 # Sources are globbed per module so that modules can be added without touching this file.
 file(GLOB ARPLACE_CORE_SOURCES CONFIGURE_DEPENDS
-  src/*.cpp src/geometry/*.cpp src/grid/*.cpp src/gsm/*.cpp src/place/*.cpp src/robot/*.cpp
+  src/*.cpp src/geometry/*.cpp src/grid/*.cpp src/gsm/*.cpp src/place/*.cpp src/robot/*.cpp src/utility/*.cpp
   src/experience/*.cpp)
 add_library(arplace ${ARPLACE_CORE_SOURCES})
 add_library(arplace::arplace ALIAS arplace)
