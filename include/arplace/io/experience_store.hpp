@@ -9,13 +9,34 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace arplace::io {
 
+/// The column names, in file and table order.
+inline constexpr const char* kExperienceColumns[] = {"grasp",   "arm",     "obj_dx", "obj_dpsi",
+                                                     "rob_dx",  "rob_dy",  "rob_dpsi", "outcome",
+                                                     "reason",  "sim_seed", "duration_s"};
+
+/// Checks one row: grasp a non-empty name of [A-Za-z0-9_.-]; finite numbers; obj_dpsi and rob_dpsi
+/// normalised to (-pi, pi]; duration_s >= 0; reason empty for a success and a non-empty name of
+/// [A-Za-z0-9_.-] for a failure or an unreachable label.
+/// @throws arplace::InvalidInput(source, field + ".<column>", problem with the value)
+void checkExperience(const Experience& row, std::string_view source, std::string_view field);
+
 /// An open store. Inserts are transactional: a batch is committed whole or not at all, so a killed
 /// process never leaves half a batch; rows whose key exists are ignored (resumable gathering).
+///
+/// Schema: table `experiences` with the columns above (grasp, arm, outcome, reason TEXT; numbers
+/// REAL; sim_seed INTEGER holding the 64 bits of the seed as a signed integer, i.e. seeds >= 2^63
+/// read negative in plain SQL) and UNIQUE(grasp, arm, obj_dx, obj_dpsi, rob_dx, rob_dy, rob_dpsi,
+/// sim_seed). WAL journal, synchronous=FULL (a committed batch survives a kill and a power cut),
+/// busy timeout 60 s so that several processes (shards) may write one file. -0.0 is stored as +0.0
+/// (SQLite does not keep the sign of zero); every other double is kept bit for bit. Not
+/// thread-safe: use one store object per thread.
 class ExperienceStore {
  public:
   /// Opens or creates the database. @throws arplace::InvalidInput naming the path
@@ -24,7 +45,9 @@ class ExperienceStore {
   ExperienceStore(ExperienceStore&&) noexcept;
   ExperienceStore& operator=(ExperienceStore&&) noexcept;
 
-  /// Inserts a batch in one transaction; returns how many rows were new.
+  /// Inserts a batch in one transaction (INSERT OR IGNORE); returns how many rows were new.
+  /// @throws arplace::InvalidInput naming the store and the row (checkExperience) before anything
+  /// is written; arplace::Error when SQLite fails (the transaction is rolled back)
   int insert(const std::vector<Experience>& batch);
   /// True when a row with the same key exists.
   bool contains(const Experience& key) const;
@@ -32,6 +55,8 @@ class ExperienceStore {
   std::vector<Experience> read(const std::string& grasp = "", std::optional<Arm> arm = std::nullopt) const;
   /// Number of rows.
   long count() const;
+  /// The database file.
+  const std::filesystem::path& path() const;
 
  private:
   struct Impl;
@@ -40,8 +65,19 @@ class ExperienceStore {
 
 /// CSV with a header line of the column names. @throws arplace::InvalidInput naming file, line and
 /// column for anything malformed.
+///
+/// Format: UTF-8, one row per line (LF or CRLF), fields separated by commas, no quoting (no field
+/// may contain a comma, quote or line break); spaces and tabs around a field are ignored; the
+/// header must list exactly the 11 columns of kExperienceColumns in that order; empty lines are
+/// ignored. Numbers are decimal (C locale), sim_seed an unsigned 64-bit integer; every row must
+/// pass checkExperience.
 std::vector<Experience> readExperienceCsv(const std::filesystem::path& path);
-/// Writes atomically; doubles with round-trip precision.
+/// The same as readExperienceCsv for text in memory; `source` names it in messages.
+std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_view source);
+/// Writes atomically; doubles in the shortest form that reads back to the same bits (exact round
+/// trip). @throws arplace::InvalidInput for a row that fails checkExperience (nothing is written)
 void writeExperienceCsv(const std::vector<Experience>& rows, const std::filesystem::path& path);
+/// The CSV text writeExperienceCsv writes.
+std::string formatExperienceCsv(const std::vector<Experience>& rows);
 
 }  // namespace arplace::io

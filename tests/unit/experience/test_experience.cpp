@@ -1,0 +1,82 @@
+// Outcome names, row identity and the request -> row conversion of experience.hpp / episode.hpp.
+#include "arplace/experience/experience.hpp"
+
+#include "arplace/sim/episode.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using arplace::Arm;
+using arplace::Experience;
+using arplace::Outcome;
+
+TEST(Experience, OutcomeNamesRoundTrip) {
+  for (Outcome o : {Outcome::Success, Outcome::Failure, Outcome::Unreachable})
+    EXPECT_EQ(arplace::outcomeFromString(arplace::toString(o)), o);
+  EXPECT_EQ(arplace::toString(Outcome::Success), "success");
+  EXPECT_EQ(arplace::toString(Outcome::Failure), "failure");
+  EXPECT_EQ(arplace::toString(Outcome::Unreachable), "unreachable");
+  EXPECT_FALSE(arplace::outcomeFromString("Success"));
+  EXPECT_FALSE(arplace::outcomeFromString(""));
+  EXPECT_FALSE(arplace::outcomeFromString("success "));
+}
+
+TEST(Experience, SameKeyComparesTheKeyColumnsOnly) {
+  Experience a;
+  a.grasp = "side";
+  a.objDx = 0.37;
+  a.objDpsi = -1.2;
+  a.robDx = -0.5;
+  a.robDy = 0.25;
+  a.simSeed = 9;
+  Experience b = a;
+  b.outcome = Outcome::Success;
+  b.reason = "";
+  b.durationS = 4.0;
+  EXPECT_TRUE(a.sameKey(b));
+  EXPECT_TRUE(b.sameKey(a));
+  b.robDy = std::nextafter(0.25, 1.0);
+  EXPECT_FALSE(a.sameKey(b));
+  b = a;
+  b.arm = Arm::Left;
+  EXPECT_FALSE(a.sameKey(b));
+  b = a;
+  b.grasp = "top";
+  EXPECT_FALSE(a.sameKey(b));
+  b = a;
+  b.simSeed = 10;
+  EXPECT_FALSE(a.sameKey(b));
+  b = a;
+  b.robDpsi = 0.01;
+  EXPECT_FALSE(a.sameKey(b));
+}
+
+TEST(Experience, ToExperienceCopiesRequestAndResult) {
+  arplace::EpisodeRequest request;
+  request.grasp = "top";
+  request.object = "glass";
+  request.arm = Arm::Left;
+  request.objDx = 0.27;
+  request.objDpsi = 0.5;
+  request.robDx = -0.63;
+  request.robDy = 0.1;
+  request.robDpsi = 0.02;
+  request.seed = 123456789012345ULL;
+  arplace::EpisodeResult result;
+  result.outcome = Outcome::Failure;
+  result.reason = "slipped";
+  result.durationS = 11.5;
+  const Experience e = arplace::toExperience(request, result);
+  EXPECT_EQ(e.grasp, "top");
+  EXPECT_EQ(e.arm, Arm::Left);
+  EXPECT_EQ(e.objDx, 0.27);
+  EXPECT_EQ(e.objDpsi, 0.5);
+  EXPECT_EQ(e.robDx, -0.63);
+  EXPECT_EQ(e.robDy, 0.1);
+  EXPECT_EQ(e.robDpsi, 0.02);
+  EXPECT_EQ(e.outcome, Outcome::Failure);
+  EXPECT_EQ(e.reason, "slipped");
+  EXPECT_EQ(e.simSeed, 123456789012345ULL);
+  EXPECT_EQ(e.durationS, 11.5);
+}
