@@ -135,7 +135,7 @@ ExperienceStore::ExperienceStore(const std::filesystem::path& path) : impl_(std:
   sqlite3_extended_result_codes(impl_->db, 1);
   // The first statement reads the file: a file that is not a database fails here.
   impl_->exec("PRAGMA journal_mode=WAL", "not an experience store (SQLite database)");
-  impl_->exec("PRAGMA synchronous=FULL", "cannot set synchronous mode");
+  impl_->exec("PRAGMA synchronous=NORMAL", "cannot set synchronous mode");
   impl_->exec(
       "CREATE TABLE IF NOT EXISTS experiences ("
       " grasp TEXT NOT NULL, arm TEXT NOT NULL,"

@@ -33,8 +33,10 @@ void checkExperience(const Experience& row, std::string_view source, std::string
 /// Schema: table `experiences` with the columns above (grasp, arm, outcome, reason TEXT; numbers
 /// REAL; sim_seed INTEGER holding the 64 bits of the seed as a signed integer, i.e. seeds >= 2^63
 /// read negative in plain SQL) and UNIQUE(grasp, arm, obj_dx, obj_dpsi, rob_dx, rob_dy, rob_dpsi,
-/// sim_seed). WAL journal, synchronous=FULL (a committed batch survives a kill and a power cut),
-/// busy timeout 60 s so that several processes (shards) may write one file. -0.0 is stored as +0.0
+/// sim_seed). WAL journal with synchronous=NORMAL: a committed batch survives the process being
+/// killed at any moment; a power cut may lose the last committed batches but never corrupts the
+/// store (a rerun of a resumable gathering regathers them). Busy timeout 60 s, so that several
+/// processes (shards) may write one file. -0.0 is stored as +0.0
 /// (SQLite does not keep the sign of zero); every other double is kept bit for bit. Not
 /// thread-safe: use one store object per thread.
 class ExperienceStore {

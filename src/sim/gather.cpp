@@ -1,0 +1,528 @@
+#include "arplace/sim/gather.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/geometry/pose.hpp"
+#include "arplace/place/sampling.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <unordered_map>
+#include <utility>
+
+namespace arplace {
+namespace {
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v + 0.0);  // -0 reads as 0, as in the store
+  return std::string(buf, res.ptr);
+}
+
+// The store key of a row as a string: exact (shortest round-trip numbers).
+std::string keyOf(const std::string& grasp, Arm arm, double objDx, double objDpsi, double robDx, double robDy,
+                  double robDpsi, std::uint64_t seed) {
+  std::string k = grasp;
+  k += '/';
+  k += toString(arm);
+  for (double v : {objDx, objDpsi, robDx, robDy, robDpsi}) {
+    k += '/';
+    k += shortest(v);
+  }
+  k += '/';
+  k += std::to_string(seed);
+  return k;
+}
+
+std::string keyOf(const Experience& e) {
+  return keyOf(e.grasp, e.arm, e.objDx, e.objDpsi, e.robDx, e.robDy, e.robDpsi, e.simSeed);
+}
+
+std::string keyOf(const EpisodeRequest& r) {
+  return keyOf(r.grasp, r.arm, r.objDx, r.objDpsi, r.robDx, r.robDy, r.robDpsi, r.seed);
+}
+
+double distanceToSegment(const Vector2& p, const Vector2& a, const Vector2& b) {
+  const Vector2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+double distanceToRegion(const Polygon& region, const Vector2& p) {
+  if (region.size() >= 3 && containsPoint(region, p)) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < region.size(); ++i)
+    d = std::min(d, distanceToSegment(p, region[i], region[(i + 1) % region.size()]));
+  return d;
+}
+
+void checkOptions(const GatherOptions& options) {
+  ARPLACE_REQUIRE(options.jobs >= 1, "at least one job");
+  ARPLACE_REQUIRE(options.batchSize >= 1, "batch size >= 1");
+  ARPLACE_REQUIRE(options.shard.count >= 1 && options.shard.index >= 0 && options.shard.index < options.shard.count,
+                  "shard 0 <= I < N");
+  ARPLACE_REQUIRE(options.limit >= 0, "limit >= 0");
+  ARPLACE_REQUIRE(std::isfinite(options.progressIntervalS) && options.progressIntervalS >= 0.0,
+                  "progress interval >= 0");
+}
+
+// One gathering in progress: the stored rows, the counters, the workers and the writer.
+class Gatherer {
+ public:
+  Gatherer(const GatherPlan& plan, const EpisodeRunnerFactory& makeRunner, const std::vector<const Prefilter*>& prefilters,
+           io::ExperienceStore& store, const GatherOptions& options)
+      : plan_(plan), makeRunner_(makeRunner), prefilters_(prefilters), store_(store), options_(options),
+        start_(std::chrono::steady_clock::now()) {
+    for (Experience& e : store_.read(plan.grasp, plan.arm)) stored_.emplace(keyOf(e), std::move(e));
+  }
+
+  /// Processes one list of requests (a grid shard or a ring wave); returns false when the limit
+  /// stopped it before the end.
+  bool process(const std::vector<EpisodeRequest>& requests, long knownTotal) {
+    total_ = knownTotal;
+    std::vector<std::size_t> toRun;
+    std::vector<Experience> labels;
+    std::vector<std::size_t> order;  // indices of new work in request order (for the limit)
+    std::vector<std::optional<EpisodeResult>> label(requests.size());
+    for (std::size_t i = 0; i < requests.size(); ++i) {
+      const EpisodeRequest& r = requests[i];
+      ++summary_.requests;
+      for (const Prefilter* p : prefilters_) {
+        if (auto l = p->label(r)) {
+          ++summary_.savedByPrefilter[p->name()];
+          label[i] = std::move(l);
+          break;
+        }
+      }
+      if (stored_.count(keyOf(r)) != 0) {
+        ++summary_.alreadyStored;
+        ++done_;
+        continue;
+      }
+      order.push_back(i);
+    }
+    bool complete = true;
+    if (options_.limit > 0) {
+      const long budget = std::max(0L, options_.limit - summary_.committed - pendingCount_);
+      if (static_cast<long>(order.size()) > budget) {
+        order.resize(static_cast<std::size_t>(budget));
+        complete = false;
+      }
+    }
+    for (std::size_t i : order) {
+      if (label[i]) {
+        labels.push_back(toExperience(requests[i], *label[i]));
+      } else {
+        toRun.push_back(i);
+      }
+    }
+    pendingCount_ += static_cast<long>(labels.size() + toRun.size());
+    summary_.labelled += static_cast<long>(labels.size());
+    for (Experience& e : labels) enqueue(std::move(e));
+    runAll(requests, toRun);
+    flush(true);
+    return complete;
+  }
+
+  const Experience* find(const EpisodeRequest& r) const {
+    const auto it = stored_.find(keyOf(r));
+    return it == stored_.end() ? nullptr : &it->second;
+  }
+
+  GatherSummary finish(bool complete, int rings) {
+    for (const auto& [key, e] : accounted_) {
+      (void)key;
+      ++summary_.outcomes[std::string(toString(e->outcome))];
+      if (e->outcome != Outcome::Success) ++summary_.reasons[std::string(toString(e->outcome)) + "/" + e->reason];
+    }
+    summary_.rings = rings;
+    summary_.complete = complete;
+    summary_.wallS = elapsed();
+    report(true);
+    return summary_;
+  }
+
+  /// Marks a request's row (if any) as part of this shard's counts.
+  void account(const EpisodeRequest& r) {
+    const auto it = stored_.find(keyOf(r));
+    if (it != stored_.end()) accounted_.emplace(it->first, &it->second);
+  }
+
+ private:
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  void enqueue(Experience e) { batch_.push_back(std::move(e)); }
+
+  // Commits the batch when it is full (or always when `all`), updating the stored map.
+  void flush(bool all) {
+    while (batch_.size() >= static_cast<std::size_t>(options_.batchSize) || (all && !batch_.empty())) {
+      const std::size_t n = std::min(batch_.size(), static_cast<std::size_t>(options_.batchSize));
+      std::vector<Experience> chunk(std::make_move_iterator(batch_.begin()),
+                                    std::make_move_iterator(batch_.begin() + static_cast<long>(n)));
+      batch_.erase(batch_.begin(), batch_.begin() + static_cast<long>(n));
+      summary_.committed += store_.insert(chunk);
+      pendingCount_ -= static_cast<long>(n);
+      done_ += static_cast<long>(n);
+      committedNow_ += static_cast<long>(n);
+      for (Experience& e : chunk) {
+        std::string k = keyOf(e);
+        stored_.emplace(std::move(k), std::move(e));
+      }
+      report(false);
+    }
+  }
+
+  void report(bool force) {
+    if (!options_.progress) return;
+    const double t = elapsed();
+    if (!force && t - lastReport_ < options_.progressIntervalS) return;
+    lastReport_ = t;
+    GatherProgress p;
+    p.done = done_;
+    p.total = std::max(total_, done_);
+    p.elapsedS = t;
+    p.ratePerS = t > 0.0 ? static_cast<double>(committedNow_) / t : 0.0;
+    p.etaS = (p.ratePerS > 0.0 && plan_.strategy == GatherStrategy::Grid)
+                 ? static_cast<double>(p.total - p.done) / p.ratePerS
+                 : (p.done >= p.total && plan_.strategy == GatherStrategy::Grid ? 0.0 : -1.0);
+    options_.progress(p);
+  }
+
+  // Runs requests[toRun[k]] on the worker threads; results come back to this thread, which commits.
+  void runAll(const std::vector<EpisodeRequest>& requests, const std::vector<std::size_t>& toRun) {
+    if (toRun.empty()) return;
+    const int jobs = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options_.jobs), toRun.size()));
+    while (static_cast<int>(runners_.size()) < jobs) {
+      std::unique_ptr<EpisodeRunner> runner = makeRunner_();
+      ARPLACE_REQUIRE(runner != nullptr, "the runner factory made a runner");
+      runners_.push_back(std::move(runner));
+    }
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> abort{false};
+    std::mutex mutex;
+    std::condition_variable ready;
+    std::deque<Experience> results;
+    std::exception_ptr error;
+    int running = jobs;
+    std::vector<std::thread> workers;
+    workers.reserve(static_cast<std::size_t>(jobs));
+    for (int w = 0; w < jobs; ++w) {
+      workers.emplace_back([&, w] {
+        EpisodeRunner& runner = *runners_[static_cast<std::size_t>(w)];
+        try {
+          while (!abort.load()) {
+            const std::size_t k = next.fetch_add(1);
+            if (k >= toRun.size()) break;
+            const EpisodeRequest& r = requests[toRun[k]];
+            Experience e = toExperience(r, runner.run(r));
+            std::lock_guard<std::mutex> lock(mutex);
+            results.push_back(std::move(e));
+            ready.notify_one();
+          }
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          abort.store(true);
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        --running;
+        ready.notify_one();
+      });
+    }
+    std::exception_ptr writeError;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      while (true) {
+        ready.wait_for(lock, std::chrono::milliseconds(100), [&] { return !results.empty() || running == 0; });
+        while (!results.empty()) {
+          batch_.push_back(std::move(results.front()));
+          results.pop_front();
+          ++summary_.executed;
+        }
+        const bool finished = running == 0;
+        lock.unlock();
+        try {
+          flush(false);
+          report(false);
+        } catch (...) {
+          writeError = std::current_exception();
+          abort.store(true);
+        }
+        lock.lock();
+        if (finished || writeError) break;
+      }
+    }
+    for (std::thread& t : workers) t.join();
+    // Results that arrived after a write error are dropped (not committed); after a runner error
+    // the finished results are committed before the error is passed on.
+    if (writeError) std::rethrow_exception(writeError);
+    while (!results.empty()) {
+      batch_.push_back(std::move(results.front()));
+      results.pop_front();
+      ++summary_.executed;
+    }
+    if (error) {
+      flush(true);
+      std::rethrow_exception(error);
+    }
+  }
+
+  const GatherPlan& plan_;
+  const EpisodeRunnerFactory& makeRunner_;
+  const std::vector<const Prefilter*>& prefilters_;
+  io::ExperienceStore& store_;
+  const GatherOptions& options_;
+  std::chrono::steady_clock::time_point start_;
+  std::unordered_map<std::string, Experience> stored_;
+  std::unordered_map<std::string, const Experience*> accounted_;
+  std::vector<std::unique_ptr<EpisodeRunner>> runners_;
+  std::vector<Experience> batch_;
+  GatherSummary summary_;
+  long pendingCount_ = 0;
+  long done_ = 0;
+  long total_ = 0;
+  long committedNow_ = 0;
+  double lastReport_ = -1e300;
+};
+
+}  // namespace
+
+std::vector<double> rangeValues(const DesignRange& range, bool angle) {
+  ARPLACE_REQUIRE(std::isfinite(range.first) && std::isfinite(range.last) && std::isfinite(range.step),
+                  "finite range");
+  ARPLACE_REQUIRE(range.step > 0.0, "range step > 0");
+  ARPLACE_REQUIRE(range.last >= range.first, "range last >= first");
+  const double span = (range.last - range.first) / range.step;
+  ARPLACE_REQUIRE(span < 1e6, "at most 10^6 values in a range");
+  const long n = static_cast<long>(std::floor(span + 1e-6)) + 1;
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const double v = range.first + static_cast<double>(i) * range.step;
+    values.push_back(angle ? normalizeAngle(v) : std::round(v * 1e9) / 1e9 + 0.0);
+  }
+  return values;
+}
+
+std::vector<ObjectPose> designPoses(const GatherDesign& design) {
+  std::vector<ObjectPose> poses;
+  const std::vector<double> dpsi = rangeValues(design.objDpsi, true);
+  for (double dx : rangeValues(design.objDx, false))
+    for (double a : dpsi) poses.push_back({dx, a});
+  return poses;
+}
+
+std::vector<Vector2> designBasePositions(const GatherDesign& design) {
+  std::vector<Vector2> bases;
+  const std::vector<double> dy = rangeValues(design.robDy, false);
+  for (double dx : rangeValues(design.robDx, false))
+    for (double y : dy) bases.emplace_back(dx, y);
+  return bases;
+}
+
+std::uint64_t requestSeed(std::uint64_t planSeed, const EpisodeRequest& request) {
+  std::string label = request.grasp;
+  label += '/';
+  label += toString(request.arm);
+  label += '/';
+  label += request.object;
+  for (double v : {request.objDx, request.objDpsi, request.robDx, request.robDy, request.robDpsi}) {
+    label += '/';
+    label += shortest(v);
+  }
+  return deriveSeed(planSeed, label) & 0x7fffffffffffffffULL;
+}
+
+EpisodeRequest makeRequest(const GatherPlan& plan, const ObjectPose& pose, const Vector2& base) {
+  EpisodeRequest r;
+  r.grasp = plan.grasp;
+  r.object = plan.object;
+  r.arm = plan.arm;
+  r.objDx = pose.dx;
+  r.objDpsi = pose.dpsi;
+  r.robDx = base.x();
+  r.robDy = base.y();
+  r.robDpsi = normalizeAngle(plan.design.robDpsi);
+  r.seed = requestSeed(plan.seed, r);
+  return r;
+}
+
+std::vector<EpisodeRequest> expandDesign(const GatherPlan& plan) {
+  const std::vector<ObjectPose> poses = designPoses(plan.design);
+  const std::vector<Vector2> bases = designBasePositions(plan.design);
+  std::vector<EpisodeRequest> requests;
+  requests.reserve(poses.size() * bases.size());
+  for (const ObjectPose& p : poses)
+    for (const Vector2& b : bases) requests.push_back(makeRequest(plan, p, b));
+  return requests;
+}
+
+int ringIndex(const HumanBiasedStrategy& strategy, const ObjectPose& pose, const Vector2& base) {
+  ARPLACE_REQUIRE(strategy.ring > 0.0 && std::isfinite(strategy.ring), "ring width > 0");
+  ARPLACE_REQUIRE(!strategy.region.empty(), "a region of human manipulation places");
+  const Vector2 p = strategy.followObject ? Vector2(base - Vector2(pose.dx, 0.0)) : base;
+  const double d = distanceToRegion(strategy.region, p);
+  if (d <= 0.0) return 0;
+  return std::max(1, static_cast<int>(std::ceil(d / strategy.ring - 1e-9)));
+}
+
+GatherShard parseShard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  GatherShard shard;
+  const auto parse = [&](std::string_view s, int& out) {
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), out);
+    return !s.empty() && res.ec == std::errc() && res.ptr == s.data() + s.size();
+  };
+  const std::string_view t(text);
+  if (slash == std::string::npos || !parse(t.substr(0, slash), shard.index) || !parse(t.substr(slash + 1), shard.count))
+    throw InvalidInput("--shard", "", "expected I/N (for example 0/4), got '" + text + "'");
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
+    throw InvalidInput("--shard", "", "needs 0 <= I < N, got '" + text + "'");
+  return shard;
+}
+
+GatherSummary gather(const GatherPlan& plan, const EpisodeRunnerFactory& makeRunner,
+                     const std::vector<const Prefilter*>& prefilters, io::ExperienceStore& store,
+                     const GatherOptions& options) {
+  checkOptions(options);
+  ARPLACE_REQUIRE(static_cast<bool>(makeRunner), "a runner factory");
+  for (const Prefilter* p : prefilters) ARPLACE_REQUIRE(p != nullptr, "non-null prefilters");
+  Gatherer g(plan, makeRunner, prefilters, store, options);
+  const int n = options.shard.count, me = options.shard.index;
+
+  if (plan.strategy == GatherStrategy::Grid) {
+    const std::vector<EpisodeRequest> all = expandDesign(plan);
+    std::vector<EpisodeRequest> mine;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      if (static_cast<int>(i % static_cast<std::size_t>(n)) == me) mine.push_back(all[i]);
+    const bool complete = g.process(mine, static_cast<long>(mine.size()));
+    for (const EpisodeRequest& r : mine) g.account(r);
+    return g.finish(complete, 0);
+  }
+
+  // Human-biased: waves of rings over the shard's poses.
+  const HumanBiasedStrategy& hb = plan.humanBiased;
+  const std::vector<ObjectPose> allPoses = designPoses(plan.design);
+  const std::vector<Vector2> bases = designBasePositions(plan.design);
+  struct PoseState {
+    ObjectPose pose;
+    std::size_t index = 0;
+    std::vector<std::vector<Vector2>> rings;  // candidates per ring
+    bool active = true;
+  };
+  std::vector<PoseState> poses;
+  int maxRing = 0;
+  for (std::size_t i = 0; i < allPoses.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(n)) != me) continue;
+    PoseState s;
+    s.pose = allPoses[i];
+    s.index = i;
+    for (const Vector2& b : bases) {
+      const int k = ringIndex(hb, s.pose, b);
+      if (static_cast<std::size_t>(k) >= s.rings.size()) s.rings.resize(static_cast<std::size_t>(k) + 1);
+      s.rings[static_cast<std::size_t>(k)].push_back(b);
+    }
+    if (hb.samplesPerRing > 0) {
+      for (std::size_t k = 0; k < s.rings.size(); ++k) {
+        std::vector<Vector2>& ring = s.rings[k];
+        Random random(deriveSeed(plan.seed, "human_biased/" + std::to_string(i) + "/" + std::to_string(k)));
+        for (std::size_t j = ring.size(); j > 1; --j) std::swap(ring[j - 1], ring[random.next() % j]);
+        if (ring.size() > static_cast<std::size_t>(hb.samplesPerRing)) ring.resize(static_cast<std::size_t>(hb.samplesPerRing));
+      }
+    }
+    maxRing = std::max(maxRing, static_cast<int>(s.rings.size()) - 1);
+    poses.push_back(std::move(s));
+  }
+  bool complete = true;
+  int explored = 0;
+  long known = 0;
+  for (int k = 0; k <= maxRing && complete; ++k) {
+    std::vector<EpisodeRequest> wave;
+    std::vector<std::pair<std::size_t, std::size_t>> spans;  // per pose: [begin, end) in wave
+    for (PoseState& s : poses) {
+      const std::size_t begin = wave.size();
+      if (s.active && static_cast<std::size_t>(k) < s.rings.size())
+        for (const Vector2& b : s.rings[static_cast<std::size_t>(k)]) wave.push_back(makeRequest(plan, s.pose, b));
+      spans.emplace_back(begin, wave.size());
+    }
+    if (wave.empty()) continue;
+    explored = k;
+    known += static_cast<long>(wave.size());
+    complete = g.process(wave, known);
+    for (const EpisodeRequest& r : wave) g.account(r);
+    if (!complete) break;
+    for (std::size_t p = 0; p < poses.size(); ++p) {
+      const auto [begin, end] = spans[p];
+      if (begin == end) continue;  // an empty ring neither stops nor continues a pose
+      bool success = false;
+      for (std::size_t j = begin; j < end; ++j) {
+        const Experience* e = g.find(wave[j]);
+        success = success || (e != nullptr && e->outcome == Outcome::Success);
+      }
+      if (!success) poses[p].active = false;
+    }
+  }
+  return g.finish(complete, explored);
+}
+
+std::vector<Experience> designRows(const GatherPlan& plan, const io::ExperienceStore& store) {
+  const std::vector<ObjectPose> poses = designPoses(plan.design);
+  const std::vector<Vector2> bases = designBasePositions(plan.design);
+  std::unordered_map<std::string, int> poseKeys, baseKeys;
+  for (const ObjectPose& p : poses) poseKeys.emplace(shortest(p.dx) + "/" + shortest(p.dpsi), 0);
+  for (const Vector2& b : bases) baseKeys.emplace(shortest(b.x()) + "/" + shortest(b.y()), 0);
+  const double robDpsi = normalizeAngle(plan.design.robDpsi);
+  std::vector<Experience> rows;
+  for (Experience& e : store.read(plan.grasp, plan.arm)) {
+    if (e.robDpsi != robDpsi) continue;
+    if (poseKeys.count(shortest(e.objDx) + "/" + shortest(e.objDpsi)) == 0) continue;
+    if (baseKeys.count(shortest(e.robDx) + "/" + shortest(e.robDy)) == 0) continue;
+    const EpisodeRequest r = makeRequest(plan, {e.objDx, e.objDpsi}, {e.robDx, e.robDy});
+    if (r.seed != e.simSeed) continue;
+    rows.push_back(std::move(e));
+  }
+  return rows;
+}
+
+std::string formatGatherSummary(const GatherSummary& s) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "requests %ld: %ld already stored, %ld run now, %ld labelled now, %ld new rows%s\n",
+                s.requests, s.alreadyStored, s.executed, s.labelled, s.committed, s.complete ? "" : " (stopped early)");
+  out += line;
+  for (const auto& [name, count] : s.outcomes) {
+    std::snprintf(line, sizeof line, "  %-12s %8ld\n", name.c_str(), count);
+    out += line;
+  }
+  for (const auto& [name, count] : s.reasons) {
+    std::snprintf(line, sizeof line, "    %-32s %8ld\n", name.c_str(), count);
+    out += line;
+  }
+  for (const auto& [name, count] : s.savedByPrefilter) {
+    std::snprintf(line, sizeof line, "  prefilter %-16s saved %ld episodes\n", name.c_str(), count);
+    out += line;
+  }
+  if (s.rings > 0) {
+    std::snprintf(line, sizeof line, "  rings explored up to %d\n", s.rings);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "  wall time %.2f s\n", s.wallS);
+  out += line;
+  return out;
+}
+
+}  // namespace arplace
