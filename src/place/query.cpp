@@ -57,6 +57,38 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   std::vector<std::int16_t> typeLabel(world.cellCount(), -1);
   EdgeArplace engine;
 
+  // Facing directions of the table's edges: edges with one yaw share one arm grid (keepArmGrids).
+  std::vector<int> edgeDirection(static_cast<std::size_t>(table->edgeCount()), 0);
+  std::vector<double> directionYaw;
+  for (int e = 0; e < table->edgeCount(); ++e) {
+    const Vector2 n = tableEdge(*table, e).inwardNormal();
+    const double yaw = std::atan2(n.y(), n.x());
+    std::size_t d = 0;
+    while (d < directionYaw.size() && std::abs(normalizeAngle(directionYaw[d] - yaw)) > 1e-6) ++d;
+    if (d == directionYaw.size()) directionYaw.push_back(yaw);
+    edgeDirection[static_cast<std::size_t>(e)] = static_cast<int>(d);
+  }
+  const std::size_t armCount = scene.task.arms.size();
+  // Per (arm, direction): the type's max over grasps and edges, with its labels, and the best type
+  // contribution so far (to label the weighted sum with its dominant source).
+  std::vector<Grid> typeArm;
+  std::vector<std::vector<std::int16_t>> typeArmLabel;
+  std::vector<std::vector<float>> armBestContribution;
+  if (options.keepArmGrids) {
+    for (std::size_t a = 0; a < armCount; ++a)
+      for (std::size_t d = 0; d < directionYaw.size(); ++d) {
+        ArmDirectionGrid g;
+        g.arm = scene.task.arms[a];
+        g.yaw = directionYaw[d];
+        g.probability.reset(world, 0.0f);
+        g.label.assign(world.cellCount(), -1);
+        out.armGrids.push_back(std::move(g));
+        typeArm.emplace_back(world);
+        typeArmLabel.emplace_back(world.cellCount(), std::int16_t{-1});
+        armBestContribution.emplace_back(world.cellCount(), 0.0f);
+      }
+  }
+
   for (const auto& [type, typeProbability] : object.types) {
     if (typeProbability <= 0.0) continue;
     const std::vector<std::string>& grasps = catalog.graspsOf(type);
@@ -64,8 +96,13 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       throw InvalidInput("scene", "objects." + object.name + ".types." + type, "type unknown to the model catalog");
     typeGrid.fill(0.0f);
     std::fill(typeLabel.begin(), typeLabel.end(), std::int16_t{-1});
+    for (std::size_t k = 0; k < typeArm.size(); ++k) {
+      typeArm[k].fill(0.0f);
+      std::fill(typeArmLabel[k].begin(), typeArmLabel[k].end(), std::int16_t{-1});
+    }
     for (const std::string& grasp : grasps) {
-      for (const Arm arm : scene.task.arms) {
+      for (std::size_t armIndex = 0; armIndex < armCount; ++armIndex) {
+        const Arm arm = scene.task.arms[armIndex];
         const GeneralizedSuccessModel* model = catalog.find(grasp, arm);
         bool mirror = false;
         if (model == nullptr) {
@@ -107,6 +144,10 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
           out.sources.push_back(source);
           const auto sourceIndex = static_cast<std::int16_t>(out.sources.size() - 1);
           maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex);
+          if (options.keepArmGrids) {
+            const std::size_t k = armIndex * directionYaw.size() + static_cast<std::size_t>(edgeDirection[static_cast<std::size_t>(e)]);
+            maxIntoLabelled(typeArm[k], typeArmLabel[k], edgeWorld, sourceIndex);
+          }
           if (options.keepLayers) {
             std::ostringstream name;
             name << type << '_' << grasp << '_' << toString(arm) << "_edge" << e;
@@ -127,25 +168,42 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
         out.label[i] = typeLabel[i];
       }
     }
+    for (std::size_t k = 0; k < typeArm.size(); ++k) {
+      ArmDirectionGrid& g = out.armGrids[k];
+      addScaledInto(g.probability, typeArm[k], static_cast<float>(typeProbability));
+      const std::span<const float> va = typeArm[k].data();
+      for (std::size_t i = 0; i < va.size(); ++i) {
+        const float c = static_cast<float>(typeProbability) * va[i];
+        if (c > armBestContribution[k][i]) {
+          armBestContribution[k][i] = c;
+          g.label[i] = typeArmLabel[k][i];
+        }
+      }
+    }
     if (options.keepLayers) out.layers.push_back({"type_" + type, typeGrid});
     out.timingMs["merge"] += msSince(start);
   }
   // Guard against float round-off of the weighted sum.
   for (float& p : out.probability.data()) p = std::min(p, 1.0f);
+  for (ArmDirectionGrid& g : out.armGrids)
+    for (float& p : g.probability.data()) p = std::min(p, 1.0f);
   out.timingMs["overall"] = msSince(overallStart);
   return out;
 }
 
-BestPlace bestPlace(const ObjectArplace& arplace) {
+BestPlace bestPlace(const ObjectArplace& arplace) { return bestPlace(arplace.probability, arplace); }
+
+BestPlace bestPlace(const Grid& probability, const ObjectArplace& arplace) {
+  ARPLACE_REQUIRE(probability.geometry() == arplace.probability.geometry(), "grid must be on the ARPlace's cells");
   BestPlace best;
-  const CellValue cell = argmax(arplace.probability);
+  const CellValue cell = argmax(probability);
   if (!cell.valid() || cell.value <= 0.0f) return best;
-  const Vector2 c = arplace.probability.geometry().cellCentre(cell.ix, cell.iy);
+  const Vector2 c = probability.geometry().cellCentre(cell.ix, cell.iy);
   best.found = true;
   best.x = c.x();
   best.y = c.y();
   best.p = cell.value;
-  const std::int16_t label = arplace.label[arplace.probability.geometry().linearIndex(cell.ix, cell.iy)];
+  const std::int16_t label = arplace.label[probability.geometry().linearIndex(cell.ix, cell.iy)];
   if (label >= 0) {
     best.source = arplace.sources[static_cast<std::size_t>(label)];
     best.yaw = best.source.yaw;

@@ -3,13 +3,14 @@
 /// The ARPlace of one object in the world (dissertation 4.2, 5.3, 5.4, 5.7): every type of its
 /// belief, every grasp of the type, every arm of the task and every edge of its table; max over
 /// edges, arms and grasps, weighted sum over types. Refinements (obstacles, repeller, two objects,
-/// utility, diagnosis) are applied to the result by later stages.
+/// utility, diagnosis) are applied to the result by later stages (place/report.hpp answerQuery).
 
 #include "arplace/grid/grid.hpp"
 #include "arplace/place/catalog.hpp"
 #include "arplace/place/edge_arplace.hpp"
 #include "arplace/place/scene.hpp"
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,6 +35,18 @@ struct Layer {
 
 struct QueryOptions {
   bool keepLayers = false;  ///< fill ObjectArplace::layers
+  /// Fill ObjectArplace::armGrids: per arm and per facing direction, the ARPlace of the object
+  /// for that arm alone (needed for two objects, eq. 5.4).
+  bool keepArmGrids = false;
+};
+
+/// The ARPlace of an object for one arm, from the edges whose robot faces one direction: the max
+/// over those edges and the grasps of each type, then the weighted sum over types (eq. 5.5).
+struct ArmDirectionGrid {
+  Arm arm = Arm::Right;
+  double yaw = 0.0;                  ///< facing direction of the robot, the edges' +dx yaw [rad]
+  Grid probability;                  ///< world grid, p in [0, 1]
+  std::vector<std::int16_t> label;   ///< per cell: index into ObjectArplace::sources, -1 where p = 0
 };
 
 /// The probability ARPlace of one object in the world grid.
@@ -42,6 +55,9 @@ struct ObjectArplace {
   std::vector<std::int16_t> label;   ///< per cell: index into `sources`, -1 where p = 0
   std::vector<ArplaceSource> sources;
   std::vector<Layer> layers;
+  /// Per arm and facing direction (when QueryOptions::keepArmGrids); directions are those of the
+  /// edges of the object's table, edges within 1e-6 rad of one yaw sharing one grid.
+  std::vector<ArmDirectionGrid> armGrids;
   std::map<std::string, double> timingMs;  ///< reconstruct, sum, kernel, condition, resample, merge, overall
   int edgesComputed = 0;
 };
@@ -62,5 +78,9 @@ struct BestPlace {
   ArplaceSource source;
 };
 BestPlace bestPlace(const ObjectArplace& arplace);
+/// The best cell of `probability` (a grid on the cells of `arplace`, e.g. after obstacles and the
+/// repeller), with the source `arplace.label` gives for that cell.
+/// @throws PreconditionError if the geometries differ
+BestPlace bestPlace(const Grid& probability, const ObjectArplace& arplace);
 
 }  // namespace arplace

@@ -1,27 +1,93 @@
 #pragma once
 /// @file report.hpp
-/// The answer to a query as the command line and services report it (DESIGN.md §6 `query --json`).
+/// The answer to a query as the command line and services report it (DESIGN.md §6 `query --json`),
+/// and the whole query pipeline that produces it (DESIGN.md §1): the ARPlace of one object or the
+/// two-object ARPlace, x (1 - obstacle probability), x repeller, best place, utility, diagnosis.
 
 #include "arplace/grid/grid.hpp"
+#include "arplace/place/diagnosis.hpp"
+#include "arplace/place/obstacles.hpp"
 #include "arplace/place/query.hpp"
+#include "arplace/place/repeller.hpp"
+#include "arplace/place/two_objects.hpp"
 
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace arplace {
 
-struct QueryReport {
+/// One object's part of a two-object answer.
+struct TwoObjectPart {
   std::string object;
+  ArplaceSource source;   ///< type, grasp, arm, table and edge of its grasp from the best place
+  double p = 0.0;         ///< its factor p_obj^arm at the best place (eq. 5.4)
+  double pSingleMax = 0.0;///< the highest probability of grasping it alone (after obstacles and repeller)
+};
+
+/// Obstacles at the answer (5.5).
+struct ObstacleReport {
+  int shapes = 0;                ///< tables + obstacles, each grown by the robot's radius
+  double robotRadius = 0.0;      ///< [m]
+  double occupiedAtBest = 0.0;   ///< p_O at the best cell
+  double basicAtBest = 0.0;      ///< p_S (or p12) at the best cell before obstacles and repeller
+  double basicMax = 0.0;         ///< highest p_S (or p12) before obstacles and repeller
+};
+
+/// Repellers at the answer (5.8).
+struct RepellerReport {
+  double radius = 0.0;               ///< [m]
+  std::vector<Vector2> failures;     ///< world [m]
+  double factorAtBest = 1.0;         ///< p_R at the best cell
+};
+
+struct QueryReport {
+  std::string object;               ///< the object's name; "A,B" for two objects
+  std::vector<std::string> objects; ///< the queried objects (one or two)
   BestPlace best;                   ///< cell of highest utility (= highest p while w_time = w_energy = 0)
   double pMax = 0.0;                ///< highest probability on the grid
   std::optional<double> utility;    ///< of the best cell; empty when it cannot be computed yet
   std::string utilityNote;          ///< why utility is empty
   std::string diagnosis = "ok";     ///< ok | reperceive_object | relocalize | task_difficult
+  Diagnosis diagnosisDetail;        ///< p* with reduced uncertainties
   std::string scheme;               ///< RL / LR for two objects, empty otherwise
+  std::vector<TwoObjectPart> parts; ///< two objects: one entry per object, in query order
+  ObstacleReport obstacles;
+  RepellerReport repeller;
   std::map<std::string, double> timingMs;
   GridGeometry grid;
   int edgesComputed = 0;
 };
+
+/// Settings of answerQuery.
+struct AnswerOptions {
+  bool keepLayers = false;         ///< fill QueryAnswer::layers (the chain of Fig. 7.20)
+  bool diagnose = true;            ///< run the diagnosis (it recomputes the query up to twice)
+  bool obstacles = true;           ///< apply p_O (eq. 5.2)
+  bool repeller = true;            ///< apply the scene's failures (eq. 5.6)
+  ObstacleOptions obstacleOptions; ///< robotRadius is taken from the catalog
+  RepellerOptions repellerOptions;
+  DiagnosisOptions diagnosisOptions;
+};
+
+/// A query's report and its grids.
+struct QueryAnswer {
+  QueryReport report;
+  Grid probability;           ///< the final grid (combined with obstacles and repeller)
+  Grid basic;                 ///< before obstacles and repeller: p_S, or p12 for two objects
+  Grid occupancy;             ///< p_O
+  std::vector<Layer> layers;  ///< intermediate grids in pipeline order (keepLayers)
+};
+
+/// Answers a query for one object or two (`objects` names one or two objects of the scene) on the
+/// cells of `world`: per object the ARPlace (query.hpp); for two objects the two-object ARPlace
+/// (two_objects.hpp); times 1 - p_O of the scene's tables and obstacles grown by
+/// catalog.robotRadius (obstacles.hpp); times the repeller of each scene failure (repeller.hpp);
+/// the best cell, utility (w_success * p while w_time = w_energy = 0) and the diagnosis
+/// (diagnosis.hpp, computed on the same pipeline).
+/// @throws InvalidInput for an unknown or repeated object name, or as the stages throw
+QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const std::vector<std::string>& objects,
+                        const GridGeometry& world, const AnswerOptions& options = {});
 
 }  // namespace arplace

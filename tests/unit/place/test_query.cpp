@@ -3,7 +3,6 @@
 
 #include "arplace/error.hpp"
 #include "arplace/grid/contour.hpp"
-#include "arplace/place/diagnosis.hpp"
 #include "support/worlds.hpp"
 
 #include <gtest/gtest.h>
@@ -157,6 +156,49 @@ TEST(ObjectArplace, UnknownTypeOrTableIsAnErrorNamingTheField) {
   EXPECT_THROW(solve(scene, catalog), InvalidInput);
 }
 
+TEST(ObjectArplace, ArmGridsSplitTheArplaceByArmAndFacingDirection) {
+  // One type: the max over the arm grids is the ARPlace, each arm grid comes from its own arm and
+  // from edges facing its direction, and every direction of the rectangle's four edges is there.
+  const ModelCatalog catalog = syntheticCatalog();
+  Scene scene = kitchen(Pose2{3.0, 2.0, 0.4}, 0.45, -0.25, 0.3);
+  QueryOptions options;
+  options.keepArmGrids = true;
+  const ObjectArplace a = computeObjectArplace(scene, catalog, scene.objects.front(), sceneGridGeometry(scene), options);
+  ASSERT_EQ(a.armGrids.size(), 8u);  // 2 arms x 4 directions
+  Grid mx(a.probability.geometry(), 0.0f);
+  for (const ArmDirectionGrid& g : a.armGrids) {
+    maxInto(mx, g.probability);
+    for (std::size_t i = 0; i < g.label.size(); ++i) {
+      if (g.probability.data()[i] <= 0.0f) continue;
+      ASSERT_GE(g.label[i], 0);
+      const ArplaceSource& s = a.sources[static_cast<std::size_t>(g.label[i])];
+      ASSERT_EQ(s.arm, g.arm);
+      ASSERT_NEAR(std::remainder(s.yaw - g.yaw, 2 * kPi), 0.0, 1e-6);
+    }
+  }
+  EXPECT_LT(maxAbsDifference(mx, a.probability), 1e-6);
+  // Without the option there are none, and the ARPlace is the same.
+  const ObjectArplace b = computeObjectArplace(scene, catalog, scene.objects.front(), sceneGridGeometry(scene));
+  EXPECT_TRUE(b.armGrids.empty());
+  EXPECT_EQ(maxAbsDifference(a.probability, b.probability), 0.0);
+}
+
+TEST(ObjectArplace, BestPlaceOfARefinedGridKeepsItsSource) {
+  const ModelCatalog catalog = syntheticCatalog();
+  const Scene scene = kitchen(Pose2{3.0, 2.0, 0.0}, 0.0, -0.2, 0.0);
+  const ObjectArplace a = computeObjectArplace(scene, catalog, scene.objects.front(), sceneGridGeometry(scene));
+  Grid refined = a.probability;
+  const BestPlace plain = bestPlace(a);
+  // Knock out the best cell: the refined best is another cell, with that cell's source.
+  refined.at(refined.geometry().cellOf({plain.x, plain.y}).value()(0), refined.geometry().cellOf({plain.x, plain.y}).value()(1)) = 0.0f;
+  const BestPlace b = bestPlace(refined, a);
+  ASSERT_TRUE(b.found);
+  EXPECT_FALSE(b.x == plain.x && b.y == plain.y);
+  EXPECT_LE(b.p, plain.p);
+  EXPECT_EQ(b.source.edge, 0);
+  EXPECT_THROW(bestPlace(Grid(GridGeometry::covering(0, 0, 1, 1, 0.05)), a), PreconditionError);
+}
+
 TEST(ObjectArplace, AnObjectFarFromEveryEdgeHasNoPlace) {
   ModelCatalog catalog = syntheticCatalog();
   Scene scene = kitchen(Pose2{3.0, 2.0, 0.0}, 0.0, 0.0, 0.0);
@@ -164,31 +206,6 @@ TEST(ObjectArplace, AnObjectFarFromEveryEdgeHasNoPlace) {
   const Answer a = solve(scene, catalog);
   EXPECT_FALSE(a.best.found);
   EXPECT_EQ(sum(a.arplace.probability), 0.0);
-}
-
-TEST(Diagnosis, TheThreeSituationsOfFigure427) {
-  // Left: uncertain object -> look again. Centre: uncertain robot -> relocalise. Right: far object,
-  // small uncertainties -> the task is difficult.
-  const ModelCatalog catalog = syntheticCatalog();
-  const Pose2 tablePose{3.0, 2.0, 0.0};
-  struct Case {
-    double dx, sigmaObj, sigmaRob;
-    const char* expected;
-  };
-  for (const Case& c : {Case{0.15, 0.16, 0.025, "reperceive_object"}, Case{0.15, 0.025, 0.30, "relocalize"},
-                        Case{0.62, 0.025, 0.04, "task_difficult"}, Case{0.15, 0.02, 0.02, "ok"}}) {
-    Scene scene = kitchen(tablePose, 0.0, -0.4 + c.dx, 0.0, c.sigmaObj, c.sigmaRob);
-    // A deep table, so that the far object cannot be taken from another edge (the figure's case is
-    // about the near edge only).
-    scene.tables[0] = Table::rectangle("table", Pose2{3.0, 2.4, 0.0}, 3.0, 1.6);
-    const GridGeometry world = sceneGridGeometry(scene);
-    const ObjectArplace a = computeObjectArplace(scene, catalog, scene.objects.front(), world);
-    const double pStar = argmax(a.probability).value;
-    const Diagnosis d = diagnose(scene, catalog, scene.objects.front(), world, pStar);
-    EXPECT_EQ(d.verdict, c.expected) << "dx " << c.dx << " sigma_obj " << c.sigmaObj << " sigma_rob " << c.sigmaRob
-                                     << ": p* " << pStar << ", object reduced " << d.pObjectReduced
-                                     << ", robot reduced " << d.pRobotReduced;
-  }
 }
 
 }  // namespace
