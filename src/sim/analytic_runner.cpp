@@ -5,7 +5,9 @@
 #include "arplace/place/sampling.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 namespace arplace {
 namespace {
@@ -29,12 +31,14 @@ AnalyticEpisodeRunner::AnalyticEpisodeRunner(const AnalyticRunnerOptions& option
   ARPLACE_REQUIRE(std::isfinite(options.failureRate) && options.failureRate >= 0.0 && options.failureRate <= 1.0,
                   "failureRate in [0, 1]");
   ARPLACE_REQUIRE(std::isfinite(options.baseRadius) && options.baseRadius > 0.0, "baseRadius > 0");
+  ARPLACE_REQUIRE(finiteNonNegative(options.wallTimeS) && options.wallTimeS <= 60.0, "wallTimeS in [0, 60]");
 }
 
 EpisodeResult AnalyticEpisodeRunner::run(const EpisodeRequest& request) {
   if (request.grasp != "side" && request.grasp != "top")
     throw InvalidInput("", "grasp", "the analytic runner knows the grasps side and top, got '" + request.grasp + "'");
   const B21rRegionSpec spec = b21rRegionSpec(request.grasp);
+  if (options_.wallTimeS > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(options_.wallTimeS));
   Random random(request.seed);
 
   // 1. Navigation with noise. Every draw happens whatever the outcome, so that the stream's use

@@ -17,6 +17,9 @@ struct AnalyticRunnerOptions {
   double maxHeadingError = 5.0 * kPi / 180.0;  ///< [rad] (3.2.3: up to about 5 deg)
   double failureRate = 0.05;       ///< probability that an episode inside the region fails anyway [1]
   double baseRadius = 0.25;        ///< the base bumps into the table when dx_rob > -baseRadius [m]
+  /// Wall time each episode takes (a sleep) [s]; 0 by default. Lets tests and rehearsals see
+  /// progress, rates and interruptions at a pace closer to a physics runner's.
+  double wallTimeS = 0.0;
 };
 
 /// Outcome of one request, all drawn from the stream Random(request.seed) (deterministic per seed):
