@@ -1,0 +1,169 @@
+// arplace gather CONFIG --store FILE [--shard I/N] [--jobs N] [--json FILE] [--report DIR] [--limit N]
+// Runs the experience episodes of a gather configuration into an experience store (resumable;
+// progress on stderr), docs/gathering.md.
+#include "commands.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/io/atomic_file.hpp"
+#include "arplace/io/experience_store.hpp"
+#include "arplace/io/gather_config_yaml.hpp"
+#include "arplace/io/robot_yaml.hpp"
+#include "arplace/render/experience_png.hpp"
+#include "arplace/sim/analytic_runner.hpp"
+#include "arplace/sim/gather.hpp"
+#include "arplace/sim/mujoco_episode.hpp"
+#include "arplace/sim/table_prefilter.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <unistd.h>
+
+namespace arplace::cli {
+namespace {
+
+struct GatherArgs {
+  std::string config;
+  std::string store;
+  std::string shard = "0/1";
+  int jobs = 1;
+  long limit = 0;
+  std::string json;
+  std::string report;
+  bool quiet = false;
+};
+
+std::string clock(double seconds) {
+  if (!(seconds >= 0.0) || !std::isfinite(seconds)) return "?";
+  const long s = std::lround(seconds);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+nlohmann::json countsJson(const std::map<std::string, long>& counts) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, count] : counts) j[name] = count;
+  return j;
+}
+
+int runGather(const GatherArgs& args) {
+  const io::GatherConfig config = io::loadGatherConfig(args.config);
+  const GatherShard shard = parseShard(args.shard);
+  if (args.jobs < 1 || args.jobs > 1024) throw InvalidInput("--jobs", "", "must be in [1, 1024], got " + std::to_string(args.jobs));
+  if (args.limit < 0) throw InvalidInput("--limit", "", "must be >= 0, got " + std::to_string(args.limit));
+  const RobotDescription robot = io::loadRobot(config.robot);
+  if (robot.arm(config.plan.arm) == nullptr)
+    throw InvalidInput(config.robot.string(), "arms", "the robot has no " + std::string(toString(config.plan.arm)) + " arm");
+
+  std::vector<std::unique_ptr<Prefilter>> owned;
+  for (std::size_t i = 0; i < config.prefilters.size(); ++i) {
+    const io::PrefilterSpec& spec = config.prefilters[i];
+    if (spec.name == "table_distance") {
+      owned.push_back(std::make_unique<TableDistancePrefilter>(spec.radius.value_or(robot.baseRadius), spec.margin));
+    } else {
+      throw InvalidInput(args.config, "prefilters[" + std::to_string(i) + "].capability_map",
+                         "not available in this build yet: there is no capability map file reader "
+                         "(io/capability_map_file.hpp) to load " + spec.maps.front().string());
+    }
+  }
+  std::vector<const Prefilter*> prefilters;
+  for (const auto& p : owned) prefilters.push_back(p.get());
+
+  EpisodeRunnerFactory factory;
+  if (config.runner == io::RunnerKind::Analytic) {
+    factory = analyticRunnerFactory(config.analytic);
+  } else {
+    factory = mujocoRunnerFactory(robot, config.mujoco);
+  }
+
+  io::ExperienceStore store(args.store);
+  GatherOptions options;
+  options.jobs = args.jobs;
+  options.shard = shard;
+  options.limit = args.limit;
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  bool printed = false;
+  if (!args.quiet) {
+    options.progress = [&](const GatherProgress& p) {
+      const double percent = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
+      std::fprintf(stderr, "%sgather: %ld/%ld%s (%.1f%%), %.1f rows/s, elapsed %s, ETA %s%s", tty ? "\r" : "", p.done,
+                   p.total, config.plan.strategy == GatherStrategy::HumanBiased ? "+" : "", percent, p.ratePerS,
+                   clock(p.elapsedS).c_str(), clock(p.etaS).c_str(), tty ? "   " : "\n");
+      std::fflush(stderr);
+      printed = true;
+    };
+    options.progressIntervalS = 0.5;
+  }
+  const GatherSummary summary = gather(config.plan, factory, prefilters, store, options);
+  if (printed && tty) std::fputc('\n', stderr);
+
+  if (args.json != "-") {
+    std::printf("gather %s (shard %d/%d) into %s\n%s", args.config.c_str(), shard.index, shard.count, args.store.c_str(),
+                formatGatherSummary(summary).c_str());
+  }
+  if (!args.json.empty()) {
+    nlohmann::json j;
+    j["config"] = args.config;
+    j["store"] = args.store;
+    j["shard"] = {shard.index, shard.count};
+    j["grasp"] = config.plan.grasp;
+    j["arm"] = std::string(toString(config.plan.arm));
+    j["object"] = config.plan.object;
+    j["runner"] = config.runner == io::RunnerKind::Analytic ? "analytic" : "mujoco";
+    j["strategy"] = config.plan.strategy == GatherStrategy::Grid ? "grid" : "human_biased";
+    j["requests"] = summary.requests;
+    j["already_stored"] = summary.alreadyStored;
+    j["executed"] = summary.executed;
+    j["labelled"] = summary.labelled;
+    j["committed"] = summary.committed;
+    j["outcomes"] = countsJson(summary.outcomes);
+    j["reasons"] = countsJson(summary.reasons);
+    j["saved_by_prefilter"] = countsJson(summary.savedByPrefilter);
+    j["rings"] = summary.rings;
+    j["complete"] = summary.complete;
+    j["wall_s"] = summary.wallS;
+    j["store_rows"] = store.count();
+    const std::string text = j.dump(2) + "\n";
+    if (args.json == "-")
+      std::fwrite(text.data(), 1, text.size(), stdout);
+    else
+      io::writeFileAtomically(args.json, text);
+  }
+  if (!args.report.empty()) {
+    const std::vector<Experience> rows = designRows(config.plan, store);
+    const std::string title = "Gathering report: " + config.plan.grasp + " grasp, " + std::string(toString(config.plan.arm)) +
+                              " arm, " + config.plan.object + " (" + args.config + ", " +
+                              (config.runner == io::RunnerKind::Analytic ? "analytic stand-in runner" : "MuJoCo runner") + ")";
+    const render::GatherReportFiles files = render::writeGatherReport(args.report, rows, title);
+    if (args.json != "-")
+      std::printf("report: %s (%zu pictures)\n", files.summary.string().c_str(), files.pictures.size());
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner addGatherCommand(CLI::App& app) {
+  auto args = std::make_shared<GatherArgs>();
+  CLI::App* sub = app.add_subcommand("gather", "run experience episodes into a store (resumable; progress on stderr)");
+  sub->add_option("config", args->config, "gather configuration (configs/gather_*.yaml)")->required();
+  sub->add_option("--store", args->store, "experience store (SQLite file, created if missing)")->required();
+  sub->add_option("--shard", args->shard, "process shard I of N: every request whose index % N == I (default 0/1)");
+  sub->add_option("--jobs", args->jobs, "worker threads, one episode runner each (default 1)");
+  sub->add_option("--limit", args->limit, "stop after this many new rows (0: no limit); rerun to resume");
+  sub->add_option("--json", args->json, "write the counts as JSON ('-' for stdout)");
+  sub->add_option("--report", args->report, "write pictures per object pose and summary.md into this directory");
+  sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+  return [args] { return runGather(*args); };
+}
+
+const CommandRegistration registration{"gather", addGatherCommand};
+
+}  // namespace arplace::cli
