@@ -1,6 +1,7 @@
 #include "arplace/sim/capability_map.hpp"
 
 #include "arplace/place/sampling.hpp"
+#include "arplace/sim/objects.hpp"
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -605,6 +606,18 @@ long bestReachability(const std::vector<ReachabilityScore>& scores) {
 // ---------------------------------------------------------------------------------------------
 // Prefilter
 
+GraspPoseFunction objectGraspPose(double tableHeight) {
+  ARPLACE_REQUIRE(std::isfinite(tableHeight) && tableHeight > 0.0, "a positive table height");
+  return [tableHeight](const EpisodeRequest& request) -> std::optional<Eigen::Isometry3d> {
+    const std::string name = request.object.empty() ? defaultObjectFor(request.grasp) : request.object;
+    const ObjectModel object = objectModel(name, "object");
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(request.objDx, 0.0, tableHeight + object.supportHeight);
+    pose.linear() = Eigen::AngleAxisd(request.objDpsi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return pose * graspToolPose(object.grasp);
+  };
+}
+
 CapabilityMapPrefilter::CapabilityMapPrefilter(std::vector<CapabilityMap> maps, GraspPoseFunction graspPose,
                                                int neighbourDirections)
     : maps_(std::move(maps)), graspPose_(std::move(graspPose)), neighbourDirections_(neighbourDirections) {
@@ -628,6 +641,10 @@ std::optional<EpisodeResult> CapabilityMapPrefilter::label(const EpisodeRequest&
   if (!grasp) return std::nullopt;
   const Eigen::Isometry3d tool = graspInBase(*grasp, BasePose2{request.robDx, request.robDy, request.robDpsi});
   if (reachableConservative(*m, tool, neighbourDirections_)) return std::nullopt;
+  if (!m->header().rollFree) {
+    const Eigen::Isometry3d flipped = tool * Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ());
+    if (reachableConservative(*m, flipped, neighbourDirections_)) return std::nullopt;
+  }
   EpisodeResult result;
   result.outcome = Outcome::Unreachable;
   result.reason = "unreachable_ik";

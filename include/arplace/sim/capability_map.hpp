@@ -277,9 +277,18 @@ long bestReachability(const std::vector<ReachabilityScore>& scores);
 /// episode asks for, or nullopt when unknown (then the prefilter says nothing). Must be thread-safe.
 using GraspPoseFunction = std::function<std::optional<Eigen::Isometry3d>(const EpisodeRequest&)>;
 
+/// The grasp pose of the simulator's objects (sim/objects.hpp), as the MuJoCo episode places them:
+/// the object (request.object, or defaultObjectFor(request.grasp) when empty) stands at
+/// (objDx, 0) with yaw objDpsi on a table `tableHeight` high (on its support, for the knife), and the
+/// tool pose is object frame * graspToolPose(object grasp).
+/// The returned function throws InvalidInput for an unknown object or grasp.
+GraspPoseFunction objectGraspPose(double tableHeight = 0.727);
+
 /// Labels an episode Unreachable with reason "unreachable_ik" when the capability map of its arm
 /// says the grasp pose is not reachable from the commanded base pose (robDx, robDy, robDpsi), by
-/// reachableConservative (navigation noise is not considered; the test is an upper bound).
+/// reachableConservative (navigation noise is not considered; the test is an upper bound). The
+/// gripper is taken as symmetric: for maps that are not roll-free the grasp turned by pi about its
+/// approach is tried too (as the MuJoCo runner does).
 /// Thread-safe when the grasp function is. Requests for an arm without a map are not labelled.
 class CapabilityMapPrefilter : public Prefilter {
  public:

@@ -1,6 +1,7 @@
 // Tests of the capability map (sim/capability_map.hpp): KDL chain, IK, building, lookups, prefilter.
 #include "arplace/sim/capability_map.hpp"
 
+#include "arplace/io/robot_yaml.hpp"
 #include "arplace/place/sampling.hpp"
 
 #include <gtest/gtest.h>
@@ -376,6 +377,60 @@ TEST(ReachabilityScores, FarBasesScoreZeroAndTheBestIsNear) {
   EXPECT_GT(scores[static_cast<std::size_t>(best)].score, 0.5);
   EXPECT_LE(best, 8);
   EXPECT_EQ(bestReachability({}), -1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The shipped robot file (robots/b21r.yaml) and objects (sim/objects.hpp).
+
+const RobotDescription& shippedRobot() {
+  static const RobotDescription robot = io::loadRobot(std::string(ARPLACE_SOURCE_DIR) + "/robots/b21r.yaml");
+  return robot;
+}
+
+TEST(ShippedRobot, KdlChainEqualsRobotForwardKinematicsForBothArms) {
+  for (Arm side : {Arm::Right, Arm::Left}) {
+    const ArmDescription* arm = shippedRobot().arm(side);
+    ASSERT_NE(arm, nullptr);
+    ArmKinematics kin(*arm);
+    Random random(23);
+    for (int i = 0; i < 50; ++i) {
+      const Eigen::VectorXd q = randomQ(*arm, random);
+      EXPECT_NEAR((kin.forward(q).matrix() - forwardKinematics(*arm, q).matrix()).norm(), 0.0, 1e-9);
+    }
+    EXPECT_TRUE(armIsRollFree(*arm));
+  }
+}
+
+TEST(ShippedRobot, PrefilterOnTheCupGrasp) {
+  const RobotDescription& robot = shippedRobot();
+  const ArmDescription& arm = *robot.arm(Arm::Right);
+  // The cup's handle grasp (dpsi_obj = -pi/2) at dx_obj = 0.3 seen from a base at (-0.35, 0.15):
+  EpisodeRequest near;
+  near.grasp = "side";
+  near.objDx = 0.3;
+  near.objDpsi = -kPi / 2;
+  near.robDx = -0.35;
+  near.robDy = 0.15;
+  const GraspPoseFunction grasp = objectGraspPose(0.727);
+  const Eigen::Isometry3d inBase = graspInBase(*grasp(near), {near.robDx, near.robDy, 0.0});
+  // a tiny map around that pose only
+  CapabilityMapOptions o;
+  o.voxelSize = 0.1;
+  o.directions = 16;
+  o.bounds = std::array<Eigen::Vector3d, 2>{inBase.translation() - Eigen::Vector3d::Constant(0.15),
+                                            inBase.translation() + Eigen::Vector3d::Constant(0.15)};
+  std::vector<CapabilityMap> maps{buildCapabilityMap(arm, robot.name, o)};
+  EXPECT_NO_THROW(requireCompatible(maps.front(), robot, arm));
+  EXPECT_THROW(requireCompatible(maps.front(), robot, *robot.arm(Arm::Left)), ModelError);
+  const CapabilityMapPrefilter filter(std::move(maps), grasp);
+  EXPECT_FALSE(filter.label(near).has_value());
+  EpisodeRequest far = near;
+  far.robDx = -1.3;
+  ASSERT_TRUE(filter.label(far).has_value());
+  EXPECT_EQ(filter.label(far)->reason, "unreachable_ik");
+  EpisodeRequest unknown = near;
+  unknown.object = "teapot";
+  EXPECT_THROW(filter.label(unknown), InvalidInput);
 }
 
 }  // namespace
