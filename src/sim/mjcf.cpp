@@ -28,7 +28,7 @@ std::string quat(const Eigen::Matrix3d& r) {
 
 // Link geometry of the Powercube modules: capsule radius by link index.
 double linkRadius(std::size_t i, std::size_t n) {
-  if (i + 1 >= n) return 0.03;
+  if (i + 1 >= n) return 0.025;
   return i < 2 ? 0.04 : 0.035;
 }
 
@@ -87,7 +87,7 @@ std::string makeMjcf(const RobotDescription& robot, Arm side, const ObjectModel&
       << "\" pos=\"" << vec(p.center) << "\" size=\""
       << (p.shape == ObjectPart::Shape::Box ? vec(p.size) : num(p.size.x()) + " " + num(p.size.y()))
       << "\" mass=\"" << num(object.mass * volumes[i] / volume)
-      << "\" contype=\"4\" conaffinity=\"3\" condim=\"4\" friction=\"1.5 0.005 0.0001\" rgba=\"0.9 0.9 0.95 1\"/>\n";
+      << "\" contype=\"4\" conaffinity=\"3\" condim=\"4\" friction=\"1.5 0.02 0.0001\" rgba=\"0.9 0.9 0.95 1\"/>\n";
   }
   x << "    </body>\n";
 
@@ -138,7 +138,7 @@ std::string makeMjcf(const RobotDescription& robot, Arm side, const ObjectModel&
       << num(0.5 * g.maxOpening) << "\" damping=\"5\" armature=\"0.01\"/>\n"
       << in2 << "  <geom name=\"" << names[k] << "\" type=\"box\" pos=\"0 " << num(s * fingerHalfT) << " 0\" size=\""
       << num(0.5 * g.fingerWidth) << " " << num(fingerHalfT) << " " << num(0.5 * g.fingerLength)
-      << "\" mass=\"0.05\" condim=\"4\" friction=\"1.5 0.005 0.0001\" solref=\"0.01 1\" rgba=\"0.7 0.7 0.7 1\"/>\n"
+      << "\" mass=\"0.05\" condim=\"4\" friction=\"1.5 0.02 0.0001\" solref=\"0.01 1\" rgba=\"0.7 0.7 0.7 1\"/>\n"
       << in2 << "</body>\n";
   }
   x << indent << "</body>\n";

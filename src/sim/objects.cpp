@@ -32,11 +32,12 @@ ObjectModel objectModel(std::string_view name, std::string_view field) {
     // From the top, fingertips 4 cm below the rim.
     o.grasp = {"top", {0, 0, 0.08}, {0, 0, -1}, 0.0, 0.08, 0.10};
   } else if (name == "plate") {
-    // A plate of 22 cm on a 3.5 cm foot (so that the fingers pass above the table top).
-    o.parts = {cylinder({0, 0, 0.0175}, 0.05, 0.0175), cylinder({0, 0, 0.041}, 0.11, 0.006)};
-    o.mass = 0.3;
+    // A plate of 22 cm whose rim stands 5.6 cm above the table (a deep plate on a foot), so that
+    // the wrist module passes above the table top with the gripper horizontal.
+    o.parts = {box({0, 0, 0.025}, {0.04, 0.04, 0.025}), box({0, 0, 0.056}, {0.11, 0.11, 0.006})};
+    o.mass = 0.15;
     // Side approach at the rim (+x), 3 cm of rim between the fingers, gripper turned 90 deg.
-    o.grasp = {"side", {0.08, 0, 0.041}, {-1, 0, 0}, kPi / 2.0, 0.04, 0.10};
+    o.grasp = {"side", {0.08, 0, 0.056}, {-1, 0, 0}, kPi / 2.0, 0.04, 0.10};
   } else if (name == "knife") {
     // Handle 20 cm long, 2.4 cm wide, 2 cm high, on a 3 cm sponge (3.6.1).
     o.parts = {box({0, 0, 0.01}, {0.10, 0.012, 0.01})};
