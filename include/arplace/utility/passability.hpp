@@ -1,0 +1,30 @@
+#pragma once
+/// @file passability.hpp
+/// Which cells the robot's centre may occupy (dissertation 6.2.3, Fig. 6.6): tables and obstacles
+/// grown by the robot's radius are impassable, so the robot can be treated as a point.
+///
+/// Rule: a cell is blocked when its centre lies inside a grown outline, i.e. inside the outline
+/// itself or closer than `radius` to it (the Minkowski sum of the outline and an open disc of the
+/// robot's radius; a centre exactly at distance `radius` touches and stays free). Pose uncertainty
+/// of tables and obstacles is ignored for passability: the mean poses are used. (The probability
+/// that a place is occupied is a separate step of the ARPlace, dissertation 5.3.)
+
+#include "arplace/grid/grid.hpp"
+#include "arplace/place/scene.hpp"
+
+#include <span>
+
+namespace arplace {
+
+/// Sets every cell of `mask` whose centre lies inside `polygon` (world frame, any orientation,
+/// even-odd rule) or closer than `radius` [m] to its boundary to 1 (others untouched). Cost is
+/// proportional to the cells of the polygon's bounding box grown by `radius` times its vertices.
+/// @throws PreconditionError for a negative or non-finite radius or a non-finite vertex
+void markGrownPolygon(Grid& mask, std::span<const Vector2> polygon, double radius);
+
+/// The passability mask of a scene on `geometry`: 1 = blocked (a table or obstacle grown by
+/// `robotRadius` [m] covers the cell's centre), 0 = free.
+/// @throws PreconditionError for a negative or non-finite radius
+Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robotRadius);
+
+}  // namespace arplace

@@ -1,0 +1,181 @@
+#pragma once
+/// @file travel_time.hpp
+/// The robot's estimated travel time to every cell of a grid in one run (dissertation 6.2.3 and
+/// 6.2.3.1): Dijkstra's algorithm over the lattice of cells x 8 headings with the B21r's motion
+/// model (synchro drive: move forward or backward to the neighbouring cell along the heading, turn
+/// 45 degrees in place to the left or right).
+///
+/// Lattice. Heading k (0..7) has yaw k * pi/4 (0 = +x, 2 = +y, 4 = -x, 6 = -y); the neighbour
+/// along heading k is (ix, iy) + d_k with d_0 = (1, 0), d_1 = (1, 1), d_2 = (0, 1), ... A straight
+/// move is one cell long (resolution r), a diagonal one r*sqrt(2). A diagonal move is forbidden
+/// when both cells beside it (the two orthogonal neighbours it passes between) are blocked, so the
+/// robot does not slip through a pinch point of grown obstacles. Blocked cells (passability.hpp)
+/// are never entered.
+///
+/// Start. The robot's position is snapped to the cell that contains it (its centre is at most
+/// r/sqrt(2) away, i.e. at most 0.35 s of driving at 5 cm and 0.1 m/s is ignored); its yaw is NOT
+/// snapped: every heading k starts with the exact time of turning in place from the robot's yaw to
+/// heading k (the faster of the two directions). The start cell is passable even when the mask
+/// blocks it (the robot is there), but no move enters a blocked cell.
+///
+/// Goal. A robot that grasps must end facing the table edge (DESIGN.md §2), so the time to a cell
+/// for a required yaw psi is min over k of T(cell, k) + turn(heading k -> psi), the exact final
+/// turn in place. What remains of the discretisation: paths run along the 8 lattice directions
+/// only (a straight line at 22.5 degrees is up to 8 % longer on the lattice), and the robot moves
+/// between cell centres. At the start cell itself the robot may also just turn from its yaw.
+///
+/// Unreachable states and cells have time +infinity.
+
+#include "arplace/geometry/pose.hpp"
+#include "arplace/grid/grid.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string_view>
+#include <vector>
+
+namespace arplace {
+
+/// Speeds of the drive (dissertation 6.2.3.1; defaults are the B21r's measured values).
+struct MotionModel {
+  double forwardSpeed = 0.1;                 ///< v_for [m/s]
+  double backwardSpeed = 0.1;                ///< v_back [m/s]
+  double turnLeftSpeed = 6.0 * kPi / 180.0;  ///< v_left, counter-clockwise [rad/s]
+  double turnRightSpeed = 6.0 * kPi / 180.0; ///< v_right, clockwise [rad/s]
+};
+
+/// Checks that every speed is finite and > 0.
+/// @throws InvalidInput naming `source` and the field, e.g. "motion.forward_speed"
+void validateMotionModel(const MotionModel& model, std::string_view source = "");
+
+inline constexpr int kHeadingCount = 8;
+
+/// Yaw of heading k (k * pi/4 normalised to (-pi, pi]) [rad]. @throws PreconditionError outside 0..7
+double headingYaw(int heading);
+/// Cell step (dx, dy) of heading k. @throws PreconditionError outside 0..7
+Index2 headingStep(int heading);
+/// The heading nearest to `yaw` [rad]; exactly half-way (22.5 deg + k * 45 deg) goes to the heading
+/// of larger |k| in (-4, 4] (std::lround). @throws PreconditionError for a non-finite yaw
+int nearestHeading(double yaw);
+
+/// A turn in place.
+struct Turn {
+  double seconds = 0.0;  ///< [s]
+  double radians = 0.0;  ///< angle turned, >= 0 [rad]
+};
+/// The faster way of turning in place from yaw `from` to yaw `to` [rad]: left by the
+/// counter-clockwise angle or right by the clockwise one.
+Turn fastestTurn(double from, double to, const MotionModel& model);
+
+/// Cost of driving to a state: time, and the distance and rotation along the fastest path (for the
+/// energy model of utility.hpp). +infinity everywhere when unreachable.
+struct TravelCost {
+  double seconds = std::numeric_limits<double>::infinity();  ///< [s]
+  double metres = std::numeric_limits<double>::infinity();   ///< driven, forward + backward [m]
+  double radians = std::numeric_limits<double>::infinity();  ///< turned in place [rad]
+  bool reachable() const { return seconds < std::numeric_limits<double>::infinity(); }
+};
+
+/// Per-cell travel costs for the required yaw of each cell.
+struct TravelCostGrids {
+  Grid seconds;  ///< [s], +inf unreachable
+  Grid metres;   ///< [m], +inf unreachable
+  Grid radians;  ///< [rad], +inf unreachable
+};
+
+/// The result of one Dijkstra run: the cost of every (cell, heading) state from the start.
+/// Value type; produced by TravelTimePlanner.
+class TravelTimeField {
+ public:
+  TravelTimeField() = default;
+
+  const GridGeometry& geometry() const { return geometry_; }
+  const MotionModel& model() const { return model_; }
+  /// The cell the start was snapped to.
+  Index2 startCell() const { return startCell_; }
+  /// The robot's start yaw (not snapped) [rad].
+  double startYaw() const { return startYaw_; }
+
+  /// Time to reach cell (ix, iy) facing heading k [s]; +inf if unreachable.
+  /// @throws PreconditionError outside the grid or for k outside 0..7
+  double seconds(int ix, int iy, int heading) const;
+  /// Time, distance and rotation to reach (ix, iy) facing heading k.
+  TravelCost cost(int ix, int iy, int heading) const;
+
+  /// Cost of reaching (ix, iy) and ending with yaw `yaw` [rad] (exact final turn, see file doc).
+  /// @throws PreconditionError outside the grid or for a non-finite yaw
+  TravelCost costTo(int ix, int iy, double yaw) const;
+  /// costTo(...).seconds.
+  double timeTo(int ix, int iy, double yaw) const { return costTo(ix, iy, yaw).seconds; }
+  /// Cost to the cell containing world point `p` [m]; unreachable (infinite) outside the grid.
+  TravelCost costTo(const Vector2& p, double yaw) const;
+  /// Cheapest over all final yaws (orientation-free goal) of cell (ix, iy).
+  TravelCost costAnyYaw(int ix, int iy) const;
+
+  /// Times of heading k for every cell [s] (float, +inf unreachable), Fig. 6.6.
+  Grid headingGrid(int heading) const;
+  /// Times with the same final yaw in every cell [s] (+inf unreachable).
+  Grid timeGrid(double yaw) const;
+  /// Costs with the final yaw `requiredYaw` of each cell [rad]; a NaN yaw means any final yaw
+  /// (costAnyYaw). @throws PreconditionError if the geometries differ
+  TravelCostGrids costGrids(const Grid& requiredYaw) const;
+  /// Same, writing into `out` (re-using its buffers).
+  void costGridsInto(const Grid& requiredYaw, TravelCostGrids& out) const;
+
+ private:
+  friend class TravelTimePlanner;
+  GridGeometry geometry_;
+  MotionModel model_;
+  Index2 startCell_ = Index2(-1, -1);
+  double startYaw_ = 0.0;
+  // Per state (linearIndex(ix, iy) * 8 + k).
+  std::vector<double> seconds_;
+  std::vector<float> metres_;
+  std::vector<float> radians_;
+};
+
+/// Dijkstra over cells x headings. Every edge of the lattice has one of six costs, so instead of a
+/// binary heap the search keeps one FIFO queue per edge cost (each is sorted automatically, because
+/// states are settled in non-decreasing time) and pops the smallest front: exact Dijkstra with O(1)
+/// queue operations, O(S) for S = 8 * cells states (4 successors each). The queues and the mask
+/// copy are an arena kept between runs: once warmed up on a grid of at most the same size, a run
+/// does not allocate (the output field's buffers are re-used too).
+class TravelTimePlanner {
+ public:
+  /// Computes the travel time from `start` (world pose) to every state of the grid of `blocked`
+  /// (1 = blocked, 0 = free; passability.hpp) into `out`, re-using its buffers.
+  /// @throws InvalidInput for a non-finite start or a start outside the grid (field "start"), or a
+  ///         bad motion model (validateMotionModel)
+  void compute(const Grid& blocked, const Pose2& start, const MotionModel& model, TravelTimeField& out);
+
+  /// Convenience: a new field.
+  TravelTimeField compute(const Grid& blocked, const Pose2& start, const MotionModel& model = {});
+
+  /// States popped from the heap in the last run (settled states).
+  std::size_t settledStates() const { return settled_; }
+
+ private:
+  struct QueueEntry {
+    double seconds;
+    std::int32_t state;
+  };
+  // One FIFO queue per edge cost (turn left, turn right, forward/backward straight/diagonal) and
+  // one for the start's seeds; see compute().
+  static constexpr int kTurnLeftQueue = 0;
+  static constexpr int kTurnRightQueue = 1;
+  static constexpr int kForwardStraightQueue = 2;
+  static constexpr int kForwardDiagonalQueue = 3;
+  static constexpr int kBackwardStraightQueue = 4;
+  static constexpr int kBackwardDiagonalQueue = 5;
+  static constexpr int kSeedQueue = 6;
+  static constexpr int kQueueCount = 7;
+  std::array<std::vector<QueueEntry>, kQueueCount> queues_;
+  std::vector<std::uint8_t> blocked_;   // per cell
+  std::size_t settled_ = 0;
+};
+
+/// One-shot convenience: TravelTimePlanner().compute(blocked, start, model).
+TravelTimeField computeTravelTime(const Grid& blocked, const Pose2& start, const MotionModel& model = {});
+
+}  // namespace arplace

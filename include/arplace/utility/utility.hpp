@@ -1,0 +1,106 @@
+#pragma once
+/// @file utility.hpp
+/// Utility-based ARPlaces (dissertation 6.2, eq. 6.1 with 6.2.1): every utility is measured in
+/// seconds,
+///
+///     u(x, y) = p(x, y) * w_S - w_T * t(x, y) - w_E * e(x, y) / P    if p(x, y) > 0
+///     u(x, y) = -infinity                                            if p(x, y) = 0
+///
+/// with p the (combined) grasp success probability, w_S the importance of success (the time saved
+/// by not having to redo the grasp) [s], t the travel time to the cell ending with the yaw the
+/// grasp needs [s] (travel_time.hpp; the grasp's own time is omitted as in 6.2.3 because it hardly
+/// varies between cells), e the energy of the drive and the grasp [J] (EnergyModel) and P the power
+/// with which the battery is recharged [W], so that e / P is the time needed to regain that energy.
+/// A cell the robot cannot reach (t = +inf) has u = -infinity too, whatever the weights.
+
+#include "arplace/grid/grid.hpp"
+#include "arplace/place/query.hpp"
+#include "arplace/place/scene.hpp"
+#include "arplace/utility/travel_time.hpp"
+
+#include <limits>
+#include <string_view>
+
+namespace arplace {
+
+/// The energy of driving to a place and grasping there, and the charger's power.
+/// The dissertation gives no energy figures for the B21r (its evaluation uses w_E = 0): the
+/// defaults are round stand-in values of the right order for a 120 kg synchro-drive base with
+/// two 6-DOF arms (docs/utility.md derives them); calibrate them for a real robot.
+struct EnergyModel {
+  double joulesPerMetre = 50.0;   ///< drive, forward or backward [J/m]
+  double joulesPerRadian = 20.0;  ///< turning in place [J/rad]
+  double graspJoules = 400.0;     ///< one grasp with one arm [J]
+  double chargeWatts = 100.0;     ///< P: recharging power [W = J/s]
+};
+
+/// Checks that every field is finite, the energies >= 0 and chargeWatts > 0.
+/// @throws InvalidInput naming `source` and the field, e.g. "energy.charge_watts"
+void validateEnergyModel(const EnergyModel& model, std::string_view source = "");
+
+/// Energy of a drive plus one grasp [J]; +inf when the drive is unreachable.
+double placeEnergy(const TravelCost& cost, const EnergyModel& model);
+/// placeEnergy per cell [J] (float grid, +inf unreachable).
+Grid energyGrid(const TravelCostGrids& costs, const EnergyModel& model);
+
+/// Eq. 6.1 for one cell [s]: -inf when p <= 0 (or NaN) or seconds is +inf; a zero weight drops its
+/// term (so w_E = 0 needs no energy figure, and joules may then be NaN).
+/// @throws PreconditionError if p > 1 or a weight is negative or not finite
+double cellUtility(double p, double seconds, double joules, const TaskWeights& weights,
+                   const EnergyModel& energy);
+
+/// Eq. 6.1 per cell [s] (float grid, -inf where p = 0 or unreachable). `joules` may be nullptr
+/// when weights.wEnergy is 0.
+/// @throws PreconditionError if the geometries differ, or joules is nullptr with w_E > 0
+Grid utilityGrid(const Grid& probability, const Grid& seconds, const Grid* joules, const TaskWeights& weights,
+                 const EnergyModel& energy);
+
+/// A chosen cell with everything that went into its utility.
+struct PlaceChoice {
+  bool found = false;  ///< false when no cell has a finite utility (resp. p > 0)
+  int ix = -1, iy = -1;
+  double x = 0.0, y = 0.0;  ///< cell centre, world [m]
+  double yaw = 0.0;         ///< required yaw of the cell [rad] (NaN when the cell has none)
+  double utility = -std::numeric_limits<double>::infinity();  ///< [s]
+  double p = 0.0;
+  double seconds = std::numeric_limits<double>::infinity();   ///< travel time [s]
+  double joules = std::numeric_limits<double>::infinity();    ///< energy [J] (NaN if not computed)
+};
+
+/// (x_u*, y_u*) of eq. 6.3: the cell of largest finite utility; ties go to the higher p, then to the
+/// shorter travel time, then to the first cell in row-major order. `joules` and `requiredYaw` may
+/// be nullptr. @throws PreconditionError if the geometries differ
+PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Grid& seconds, const Grid* joules,
+                          const Grid* requiredYaw);
+/// The cell of largest p > 0 (ties to the shorter travel time, then row-major), with its utility.
+PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
+                              const Grid* joules, const Grid* requiredYaw);
+
+/// The required final yaw of each cell of an ARPlace: the yaw of a robot facing the edge that
+/// gave the cell its probability (ArplaceSource::yaw); NaN where the cell has no source (p = 0).
+Grid requiredYawGrid(const ObjectArplace& arplace);
+
+/// Everything the query needs to report a utility-based ARPlace.
+struct PlaceUtility {
+  Grid blocked;              ///< passability mask used (1 = blocked)
+  TravelTimeField field;     ///< travel time to every state
+  TravelCostGrids costs;     ///< per cell, for its required yaw
+  Grid joules;               ///< energy per cell [J]
+  Grid utility;              ///< eq. 6.1 [s]
+  PlaceChoice byUtility;     ///< (x_u*, y_u*), u*
+  PlaceChoice byProbability; ///< (x_p*, y_p*) with its utility and travel time
+  double travelMs = 0.0;     ///< time for the mask and Dijkstra [ms] (wall clock)
+  double utilityMs = 0.0;    ///< time for the cost, energy and utility grids and the choice [ms]
+};
+
+/// The utility-based ARPlace of a probability grid (for example ObjectArplace::probability after
+/// the obstacle and repeller refinements) whose cells need the final yaws `requiredYaw`
+/// (requiredYawGrid), for the robot of `scene` (its mean pose; tables and obstacles grown by
+/// `robotRadius` [m]) and the task weights of the scene.
+/// @throws PreconditionError if the geometries differ; InvalidInput for a bad motion or energy
+///         model or a robot outside the grid
+PlaceUtility evaluatePlaceUtility(const Scene& scene, double robotRadius, const Grid& probability,
+                                  const Grid& requiredYaw, const MotionModel& motion = {},
+                                  const EnergyModel& energy = {});
+
+}  // namespace arplace
