@@ -86,6 +86,7 @@ std::string serializeCapabilityMap(const CapabilityMap& map) {
             {"roll_free", h.rollFree},
             {"seed", h.seed},
             {"restarts", h.restarts},
+            {"max_iterations", h.maxIterations},
             {"position_tolerance", h.positionTolerance},
             {"orientation_tolerance", h.orientationTolerance},
             {"samples", map.samples().size()},
@@ -161,6 +162,7 @@ CapabilityMap parseCapabilityMap(std::string_view bytes, std::string_view source
     throw ModelError(source, "header.seed", "not a non-negative integer");
   h.seed = seed.get<std::uint64_t>();
   h.restarts = static_cast<int>(integer(j, "restarts", source, 0, 1 << 20));
+  h.maxIterations = static_cast<int>(integer(j, "max_iterations", source, 1, 1 << 20));
   h.positionTolerance = number(j, "position_tolerance", source);
   h.orientationTolerance = number(j, "orientation_tolerance", source);
   const std::string problem = validateCapabilityMapHeader(h);

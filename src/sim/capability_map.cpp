@@ -366,6 +366,7 @@ CapabilityMap buildCapabilityMap(const ArmDescription& arm, const std::string& r
   h.rolls = h.rollFree ? 1 : options.rolls;
   h.seed = options.seed;
   h.restarts = options.restarts;
+  h.maxIterations = options.maxIterations;
   h.positionTolerance = options.positionTolerance;
   h.orientationTolerance = options.orientationTolerance;
   Eigen::Vector3d lo, hi;
@@ -419,7 +420,7 @@ CapabilityMap buildCapabilityMap(const ArmDescription& arm, const std::string& r
 
   auto worker = [&] {
     try {
-      ArmKinematics kin(arm, options.maxIterations);
+      ArmKinematics kin(arm, h.maxIterations);
       std::size_t localPruned = 0, localIk = 0, localReachable = 0;
       for (std::size_t u = next++; u < units; u = next++) {
         const int d = static_cast<int>(u / static_cast<std::size_t>(h.rolls));

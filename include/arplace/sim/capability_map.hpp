@@ -53,7 +53,8 @@ struct CapabilityMapHeader {
                                     ///< approach axis through >= 2 pi, so reachability does not depend
                                     ///< on the roll and rolls == 1 (roll 0 stands for all rolls)
   std::uint64_t seed = 1;           ///< seed of the IK restarts
-  int restarts = 4;                 ///< random initial configurations tried per sample (after the warm start)
+  int restarts = 8;                 ///< random initial configurations tried per sample (after the warm start)
+  int maxIterations = 15;           ///< Levenberg-Marquardt iterations per IK attempt
   double positionTolerance = 0.005;     ///< accepted IK position error [m]
   double orientationTolerance = 0.05;   ///< accepted IK orientation error [rad]
 
@@ -135,8 +136,11 @@ struct CapabilityMapOptions {
   int rolls = 4;              ///< gripper rolls per direction (1 is used when the wrist is roll-free)
   int jobs = 1;               ///< worker threads (the result does not depend on it)
   std::uint64_t seed = 1;
-  int restarts = 4;           ///< random initial configurations per sample after the warm start
-  int maxIterations = 100;    ///< Levenberg-Marquardt iterations per attempt
+  /// Random initial configurations per sample after the warm start, and LMA iterations per attempt.
+  /// Many short attempts beat few long ones: on the B21r arm 8 x 15 found slightly more reachable
+  /// samples than 20 x 300 at a twentieth of the time (docs/capability-map.md).
+  int restarts = 8;
+  int maxIterations = 15;
   double positionTolerance = 0.005;    ///< [m]
   double orientationTolerance = 0.05;  ///< [rad]
   /// Optional bounds of the grid in the base frame [m] (min, max corners); default: a cube around
@@ -353,6 +357,7 @@ inline std::string validateCapabilityMapHeader(const CapabilityMapHeader& h) {
   if (h.rollFree && h.rolls != 1) return "rolls: must be 1 for a roll-free map, got " + std::to_string(h.rolls);
   if (h.sampleCount() > kCapabilityMapMaxSamples) return "dims: too many samples (" + std::to_string(h.sampleCount()) + ")";
   if (h.restarts < 0) return "restarts: must not be negative, got " + std::to_string(h.restarts);
+  if (h.maxIterations < 1) return "max_iterations: must be at least 1, got " + std::to_string(h.maxIterations);
   if (!std::isfinite(h.positionTolerance) || h.positionTolerance <= 0.0)
     return "position_tolerance: must be a positive number, got " + num(h.positionTolerance);
   if (!std::isfinite(h.orientationTolerance) || h.orientationTolerance <= 0.0)

@@ -25,6 +25,7 @@ CapabilityMap randomMap(int rolls = 1, std::uint64_t seed = 4) {
   h.rollFree = rolls == 1;
   h.seed = 0xFFFFFFFFFFFFFFF0ull;
   h.restarts = 3;
+  h.maxIterations = 17;
   Random random(seed);
   std::vector<std::uint8_t> flags(h.sampleCount());
   for (auto& f : flags) f = random.uniform() < 0.4 ? 1 : 0;
@@ -45,6 +46,7 @@ void expectSame(const CapabilityMap& a, const CapabilityMap& b) {
   EXPECT_EQ(x.rollFree, y.rollFree);
   EXPECT_EQ(x.seed, y.seed);
   EXPECT_EQ(x.restarts, y.restarts);
+  EXPECT_EQ(x.maxIterations, y.maxIterations);
   EXPECT_EQ(x.positionTolerance, y.positionTolerance);
   EXPECT_EQ(x.orientationTolerance, y.orientationTolerance);
   EXPECT_EQ(a.samples(), b.samples());
@@ -126,6 +128,7 @@ TEST(CapabilityMapFile, RejectsBadHeaderFields) {
   expectRejected(withHeader(good, "\"robot\":\"b21r\"", "\"robot\":\"\""), "header.robot");
   expectRejected(withHeader(good, "\"format\":\"arplace-capability-map\"", "\"format\":\"other\""), "header.format");
   expectRejected(withHeader(good, "\"directions\":7", "\"directions\":0"), "header.directions");
+  expectRejected(withHeader(good, "\"max_iterations\":17", "\"max_iterations\":0"), "header.max_iterations");
   expectRejected(withHeader(good, "\"roll_free\":true", "\"roll_free\":1"), "header.roll_free");
   expectRejected(withHeader(good, "\"reachable\":", "\"reachable\":1"), "header.reachable");
   expectRejected(withHeader(good, "{", "["), "header");
