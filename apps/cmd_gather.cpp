@@ -5,11 +5,13 @@
 
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/capability_map_file.hpp"
 #include "arplace/io/experience_store.hpp"
 #include "arplace/io/gather_config_yaml.hpp"
 #include "arplace/io/robot_yaml.hpp"
 #include "arplace/render/experience_png.hpp"
 #include "arplace/sim/analytic_runner.hpp"
+#include "arplace/sim/capability_map.hpp"
 #include "arplace/sim/gather.hpp"
 #include "arplace/sim/mujoco_episode.hpp"
 #include "arplace/sim/table_prefilter.hpp"
@@ -68,9 +70,25 @@ int runGather(const GatherArgs& args) {
     if (spec.name == "table_distance") {
       owned.push_back(std::make_unique<TableDistancePrefilter>(spec.radius.value_or(robot.baseRadius), spec.margin));
     } else {
-      throw InvalidInput(args.config, "prefilters[" + std::to_string(i) + "].capability_map",
-                         "not available in this build yet: there is no capability map file reader "
-                         "(io/capability_map_file.hpp) to load " + spec.maps.front().string());
+      // capability_map: one map per arm, checked against the robot file's arm.
+      std::vector<CapabilityMap> maps;
+      for (const std::filesystem::path& file : spec.maps) {
+        CapabilityMap map = io::loadCapabilityMap(file);
+        const ArmDescription* arm = robot.arm(map.header().side);
+        if (arm == nullptr)
+          throw ModelError(file.string(), "arm", "the robot " + config.robot.string() + " has no " +
+                                                     std::string(toString(map.header().side)) + " arm");
+        requireCompatible(map, robot, *arm, file.string());
+        for (const CapabilityMap& other : maps)
+          if (other.header().side == map.header().side)
+            throw InvalidInput(args.config, "prefilters[" + std::to_string(i) + "].capability_map.files",
+                               "two maps for the " + std::string(toString(map.header().side)) + " arm");
+        maps.push_back(std::move(map));
+      }
+      const double tableHeight = config.mujoco.tableHeight;
+      owned.push_back(std::make_unique<CapabilityMapPrefilter>(
+          std::move(maps), [tableHeight](const EpisodeRequest& r) { return requestGraspPose(r, tableHeight); },
+          spec.neighbourDirections));
     }
   }
   std::vector<const Prefilter*> prefilters;

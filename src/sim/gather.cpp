@@ -3,6 +3,7 @@
 #include "arplace/error.hpp"
 #include "arplace/geometry/pose.hpp"
 #include "arplace/place/sampling.hpp"
+#include "arplace/sim/objects.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -496,6 +497,20 @@ std::vector<Experience> designRows(const GatherPlan& plan, const io::ExperienceS
     rows.push_back(std::move(e));
   }
   return rows;
+}
+
+std::optional<Eigen::Isometry3d> requestGraspPose(const EpisodeRequest& request, double tableHeight) {
+  ObjectModel object;
+  try {
+    object = objectModel(request.object);
+  } catch (const InvalidInput&) {
+    return std::nullopt;
+  }
+  if (object.grasp.name != request.grasp) return std::nullopt;
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  frame.linear() = Eigen::AngleAxisd(request.objDpsi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  frame.translation() = Eigen::Vector3d(request.objDx, 0.0, tableHeight + object.supportHeight);
+  return frame * graspToolPose(object.grasp);
 }
 
 std::string formatGatherSummary(const GatherSummary& s) {

@@ -12,7 +12,10 @@
 #include "arplace/sim/episode.hpp"
 #include "arplace/types.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cstdint>
+#include <optional>
 #include <functional>
 #include <map>
 #include <string>
@@ -158,6 +161,14 @@ GatherSummary gather(const GatherPlan& plan, const EpisodeRunnerFactory& makeRun
 /// The rows of `store` that belong to `plan`'s design (grasp, arm, a design pose and base
 /// position, the design's base yaw, and the request's derived seed), in store order.
 std::vector<Experience> designRows(const GatherPlan& plan, const io::ExperienceStore& store);
+
+/// The grasp's tool pose for a request in its RFS (x = dx, y = dy, z up from the floor), placed as
+/// the MuJoCo runner places it: the object frame at (obj_dx, 0, tableHeight + support height)
+/// turned by obj_dpsi about z, times graspToolPose of the object's grasp (sim/objects.hpp). For the
+/// capability-map prefilter (its GraspPoseFunction). The runner also tries the pose turned by pi
+/// about the approach (the fingers are symmetric); a roll-free map (capability_map.hpp) does not
+/// tell the two apart. nullopt for an unknown object or an object whose grasp is not request.grasp.
+std::optional<Eigen::Isometry3d> requestGraspPose(const EpisodeRequest& request, double tableHeight);
 
 /// A plain-text summary: one line per count (for stderr and reports).
 std::string formatGatherSummary(const GatherSummary& summary);

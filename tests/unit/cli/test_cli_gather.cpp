@@ -2,7 +2,9 @@
 // rerun ends with exactly the rows of an uninterrupted run; CSV import/export round trip; exit
 // codes and one-line errors naming file and field.
 #include "arplace/error.hpp"
+#include "arplace/io/capability_map_file.hpp"
 #include "arplace/io/experience_store.hpp"
+#include "arplace/io/robot_yaml.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -232,10 +234,10 @@ TEST_F(CliGather, BadInputExitsTwoWithOneLineNamingFileAndField) {
   r = run("gather " + path("c.yaml") + " --store " + path("x.sqlite") + " --shard 3/3");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--shard"), std::string::npos) << r.err;
-  write("cap.yaml", smokeConfig(0.0, "[{capability_map: {file: r.capmap}}]"));
+  write("cap.yaml", smokeConfig(0.0, "[{capability_map: {file: no_such.capmap}}]"));
   r = run("gather " + path("cap.yaml") + " --store " + path("x.sqlite"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("prefilters[0].capability_map"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no_such.capmap"), std::string::npos) << r.err;
   write("badcsv.csv", "grasp,arm,obj_dx,obj_dpsi,rob_dx,rob_dy,rob_dpsi,outcome,reason,sim_seed,duration_s\nside,right,x,0,0,0,0,success,,1,1\n");
   r = run("store import --store " + path("y.sqlite") + " --csv " + path("badcsv.csv"));
   EXPECT_EQ(r.code, 2);
@@ -247,4 +249,40 @@ TEST_F(CliGather, BadInputExitsTwoWithOneLineNamingFileAndField) {
   r = run("store export --store " + path("x.sqlite") + " --csv " + path("m.csv") + " --arm middle");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--arm"), std::string::npos) << r.err;
+}
+
+TEST_F(CliGather, CapabilityMapPrefilterFromAMapFile) {
+  // A map of the right arm in which nothing is reachable: every request the table filter leaves
+  // is labelled unreachable_ik and no episode runs.
+  const arplace::RobotDescription robot = arplace::io::loadRobot(kSource / "robots" / "b21r.yaml");
+  const arplace::ArmDescription* arm = robot.arm(arplace::Arm::Right);
+  ASSERT_NE(arm, nullptr);
+  arplace::CapabilityMapHeader h;
+  h.robot = robot.name;
+  h.arm = arm->name;
+  h.side = arplace::Arm::Right;
+  h.kinematicsHash = arplace::armKinematicsHash(*arm);
+  h.voxelSize = 0.1;
+  h.origin = Eigen::Vector3d(-1, -1, 0);
+  h.dims = {20, 20, 20};
+  h.directions = 4;
+  h.rolls = 1;
+  h.rollFree = true;
+  arplace::io::saveCapabilityMap(arplace::CapabilityMap(h, std::vector<std::uint8_t>(h.sampleCount(), 0)),
+                                 dir_ / "right.capmap");
+  write("c.yaml", smokeConfig(0.0, "[table_distance, {capability_map: {file: right.capmap}}]"));
+  const CliRun r = run("gather " + path("c.yaml") + " --store " + path("s.sqlite") + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["saved_by_prefilter"]["table_distance"], 9 * 3 * 17);
+  EXPECT_EQ(j["saved_by_prefilter"]["capability_map"], 2601 - 9 * 3 * 17);
+  EXPECT_EQ(j["executed"], 0);
+  EXPECT_EQ(j["reasons"]["unreachable/unreachable_ik"], 2601 - 9 * 3 * 17);
+  // A map built for another arm is refused (exit 3: incompatible model file).
+  h.kinematicsHash = "0000000000000000";
+  arplace::io::saveCapabilityMap(arplace::CapabilityMap(h, std::vector<std::uint8_t>(h.sampleCount(), 0)),
+                                 dir_ / "right.capmap");
+  const CliRun bad = run("gather " + path("c.yaml") + " --store " + path("t.sqlite"));
+  EXPECT_EQ(bad.code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("right.capmap"), std::string::npos) << bad.err;
 }

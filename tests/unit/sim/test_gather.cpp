@@ -426,3 +426,72 @@ TEST_F(GatherTest, HumanBiasedSamplesPerRingIsSeededAndBounded) {
   }
   for (const auto& [key, count] : perRing) EXPECT_LE(count, 3) << key;
 }
+
+TEST(RequestGraspPose, PlacesTheObjectsGraspInTheRfs) {
+  EpisodeRequest r;
+  r.grasp = "side";
+  r.object = "cup";
+  r.objDx = 0.37;
+  r.objDpsi = 0.0;
+  const auto at0 = requestGraspPose(r, 0.727);
+  ASSERT_TRUE(at0);
+  // Turning the object turns the grasp pose about the object's vertical axis.
+  for (double a : {-2.5, -kPi / 2, 1.0, kPi}) {
+    r.objDpsi = a;
+    const auto pose = requestGraspPose(r, 0.727);
+    ASSERT_TRUE(pose);
+    Eigen::Isometry3d expected = Eigen::Isometry3d::Identity();
+    expected.translation() = Eigen::Vector3d(0.37, 0.0, 0.0);
+    expected.rotate(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()));
+    expected.translate(Eigen::Vector3d(-0.37, 0.0, 0.0));
+    EXPECT_TRUE(pose->isApprox(expected * *at0, 1e-12)) << a;
+  }
+  // The table height lifts it.
+  r.objDpsi = 0.0;
+  EXPECT_NEAR(requestGraspPose(r, 0.8)->translation().z() - at0->translation().z(), 0.8 - 0.727, 1e-12);
+  EXPECT_GT(at0->translation().z(), 0.727);
+  // Unknown objects and objects of another grasp: no pose.
+  r.object = "spoon";
+  EXPECT_FALSE(requestGraspPose(r, 0.727));
+  r.object = "glass";
+  EXPECT_FALSE(requestGraspPose(r, 0.727));
+  r.grasp = "top";
+  EXPECT_TRUE(requestGraspPose(r, 0.727));
+}
+
+namespace {
+
+// A prefilter that labels every request whose rob_dy is above a threshold (a stand-in for the
+// capability map, with its name and reason).
+class AboveDy : public Prefilter {
+ public:
+  explicit AboveDy(double dy) : dy_(dy) {}
+  std::string name() const override { return "capability_map"; }
+  std::optional<EpisodeResult> label(const EpisodeRequest& r) const override {
+    if (r.robDy <= dy_) return std::nullopt;
+    EpisodeResult result;
+    result.outcome = Outcome::Unreachable;
+    result.reason = "unreachable_ik";
+    return result;
+  }
+
+ private:
+  double dy_;
+};
+
+}  // namespace
+
+TEST_F(GatherTest, TheFirstPrefilterThatLabelsWins) {
+  GatherPlan plan = smallPlan();
+  CallLog log;
+  const TableDistancePrefilter table(0.25);
+  const AboveDy capability(0.2);
+  io::ExperienceStore store(dir_ / "s.sqlite");
+  const GatherSummary s = gather(plan, discFactory(log), {&table, &capability}, store, {});
+  // Table: 3 rob_dx rows x 17; capability: of the other 14 rows, rob_dy in {0.25 .. 0.5} (6 values).
+  EXPECT_EQ(s.savedByPrefilter.at("table_distance"), 9 * 3 * 17);
+  EXPECT_EQ(s.savedByPrefilter.at("capability_map"), 9 * 14 * 6);
+  EXPECT_EQ(s.reasons.at("unreachable/unreachable_ik"), 9 * 14 * 6);
+  EXPECT_EQ(log.calls.load(), 9 * 14 * 11);
+  EXPECT_EQ(s.executed, 9 * 14 * 11);
+}
