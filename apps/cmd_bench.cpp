@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/place/benchmark.hpp"
 
@@ -13,21 +14,35 @@ namespace {
 
 struct BenchArgs {
   std::string json;
+  std::string cases = "all";
   int runs = 100;
   int samples = 100;
 };
 
 int runBench(const BenchArgs& args) {
-  const std::vector<BenchmarkRow> rows = runFig412Benchmark({0.05, 0.025}, args.samples, args.runs);
-  std::printf("ARPlace runtime, one edge, %d object samples, 2 m x 2 m area, %d runs (cf. dissertation Fig. 4.12)\n",
-              args.samples, args.runs);
-  std::printf("%-12s %-12s %8s %12s %12s %12s %14s %10s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
-              "p90 [ms]", "naive med [ms]", "speed-up");
+  if (args.cases != "all" && args.cases != "single_edge" && args.cases != "refinements")
+    throw InvalidInput("arplace bench", "--cases", "expected all, single_edge or refinements, got '" + args.cases + "'");
+  std::vector<BenchmarkRow> rows;
+  if (args.cases != "refinements") rows = runFig412Benchmark({0.05, 0.025}, args.samples, args.runs);
+  if (args.cases != "single_edge") {
+    const std::vector<BenchmarkRow> more = runRefinementBenchmark(args.runs);
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  std::printf("ARPlace runtimes, %d runs per case, one core (cf. dissertation Figs. 4.12, 5.12; 5.3, 5.8)\n", args.runs);
+  std::printf("single_edge: one edge, %d object samples, 2 m x 2 m; obstacles_kitchen: 10 pieces of furniture, exact\n"
+              "convolution with the pose uncertainty; query_*: the bench kitchen, 6 m x 5 m, obstacles included\n",
+              args.samples);
+  std::printf("%-18s %-12s %8s %12s %12s %12s %14s %10s %14s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
+              "p90 [ms]", "naive med [ms]", "speed-up", "dissert. [ms]");
   nlohmann::json out = {{"rows", nlohmann::json::array()}};
   for (const BenchmarkRow& r : rows) {
-    std::printf("%-12s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution,
-                r.medianMs, r.p10Ms, r.p90Ms);
-    if (r.naiveMedianMs) std::printf(" %14.3f %9.0fx", *r.naiveMedianMs, *r.speedupVsNaive);
+    std::printf("%-18s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution, r.medianMs,
+                r.p10Ms, r.p90Ms);
+    if (r.naiveMedianMs)
+      std::printf(" %14.3f %9.0fx", *r.naiveMedianMs, *r.speedupVsNaive);
+    else
+      std::printf(" %14s %10s", "", "");
+    if (r.dissertationMs) std::printf(" %14.1f", *r.dissertationMs);
     std::printf("\n");
     nlohmann::json row = {{"case", r.caseName}, {"step", r.step},        {"resolution", r.resolution},
                           {"samples", r.samples}, {"median_ms", r.medianMs}, {"p10_ms", r.p10Ms},
@@ -36,8 +51,20 @@ int runBench(const BenchArgs& args) {
       row["naive_median_ms"] = *r.naiveMedianMs;
       row["speedup_vs_naive"] = *r.speedupVsNaive;
     }
+    if (r.dissertationMs) {
+      row["dissertation_ms"] = *r.dissertationMs;
+      row["dissertation_note"] = r.dissertationNote;
+    }
     out["rows"].push_back(row);
   }
+  std::printf("dissertation figures: ");
+  bool first = true;
+  for (const BenchmarkRow& r : rows)
+    if (r.dissertationMs && r.step == "overall") {
+      std::printf("%s%s: %s", first ? "" : "; ", r.caseName.c_str(), r.dissertationNote.c_str());
+      first = false;
+    }
+  std::printf("\n");
   if (!args.json.empty()) io::writeFileAtomically(args.json, out.dump(2) + "\n");
   return 0;
 }
@@ -46,10 +73,12 @@ int runBench(const BenchArgs& args) {
 
 Runner addBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
-  CLI::App* sub = app.add_subcommand("bench", "per-step runtime table like the dissertation's Fig. 4.12");
+  CLI::App* sub = app.add_subcommand("bench", "per-step runtime table like the dissertation's Fig. 4.12, and the refinements");
   sub->add_option("--json", args->json, "write the rows as JSON");
   sub->add_option("--runs", args->runs, "runs per case (default 100)")->check(CLI::Range(1, 100000));
-  sub->add_option("--samples", args->samples, "object samples (default 100)")->check(CLI::Range(1, 100000));
+  sub->add_option("--samples", args->samples, "object samples of the single-edge case (default 100)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--cases", args->cases, "all (default), single_edge (Fig. 4.12) or refinements");
   return [args] { return runBench(*args); };
 }
 

@@ -5,12 +5,13 @@
 #include "arplace/io/grid_json.hpp"
 #include "arplace/io/result_json.hpp"
 #include "arplace/io/scene_yaml.hpp"
-#include "arplace/place/diagnosis.hpp"
-#include "arplace/place/query.hpp"
+#include "arplace/place/report.hpp"
 #include "arplace/render/png.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -20,67 +21,102 @@ namespace {
 struct QueryArgs {
   std::string scene;
   std::string object;
+  std::string objects;
   std::string png;
   std::string json;
   std::string grid;
   std::string layers;
+  double repellerRadius = 0.25;
+  bool noDiagnosis = false;
 };
+
+std::vector<std::string> splitNames(const std::string& list) {
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    while (!name.empty() && name.front() == ' ') name.erase(name.begin());
+    while (!name.empty() && name.back() == ' ') name.pop_back();
+    names.push_back(name);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return names;
+}
+
+// The objects the query is about, checked against the scene.
+std::vector<std::string> queriedObjects(const QueryArgs& args, const Scene& scene) {
+  if (!args.object.empty() && !args.objects.empty())
+    throw InvalidInput("arplace query", "--object/--objects", "give one of them, not both");
+  std::vector<std::string> names;
+  if (!args.objects.empty()) {
+    names = splitNames(args.objects);
+    if (names.size() != 2 || names[0].empty() || names[1].empty())
+      throw InvalidInput("arplace query", "--objects", "expected two names A,B, got '" + args.objects + "'");
+    if (names[0] == names[1])
+      throw InvalidInput("arplace query", "--objects", "the two objects must differ ('" + args.objects + "')");
+  } else if (!args.object.empty()) {
+    names = {args.object};
+  } else if (scene.objects.size() == 1) {
+    names = {scene.objects.front().name};
+  } else {
+    std::string list;
+    for (const SceneObject& o : scene.objects) list += (list.empty() ? "" : ", ") + o.name;
+    throw InvalidInput(args.scene, "objects", "--object NAME is required, the scene has: " + list);
+  }
+  for (const std::string& n : names)
+    if (scene.findObject(n) == nullptr) throw InvalidInput(args.scene, "objects", "no object named '" + n + "'");
+  return names;
+}
+
+render::Overlay overlayFor(const Scene& scene, const ModelCatalog& catalog, const std::string& title,
+                           double repellerRadius) {
+  render::Overlay overlay;
+  overlay.scene = &scene;
+  overlay.robotRadius = catalog.robotRadius;
+  overlay.title = title;
+  // Each failure (repeller, 5.8) as the circle where its repeller reaches 1.
+  for (const Vector2& f : scene.failures) {
+    std::vector<Vector2> circle;
+    for (int k = 0; k < 48; ++k) {
+      const double a = 2.0 * kPi * k / 48;
+      circle.emplace_back(f.x() + repellerRadius * std::cos(a), f.y() + repellerRadius * std::sin(a));
+    }
+    overlay.polygons.push_back(std::move(circle));
+  }
+  return overlay;
+}
 
 int runQuery(const QueryArgs& args) {
   const auto start = std::chrono::steady_clock::now();
+  if (!(std::isfinite(args.repellerRadius) && args.repellerRadius > 0.0))
+    throw InvalidInput("arplace query", "--repeller-radius", "must be a positive number of metres");
   const Scene scene = io::loadScene(args.scene);
   const ModelCatalog catalog = io::loadCatalog(io::modelsDirectory(scene, args.scene));
-
-  const SceneObject* object = nullptr;
-  if (!args.object.empty()) {
-    object = scene.findObject(args.object);
-    if (object == nullptr) throw InvalidInput(args.scene, "objects", "no object named '" + args.object + "'");
-  } else if (scene.objects.size() == 1) {
-    object = &scene.objects.front();
-  } else {
-    std::string names;
-    for (const SceneObject& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
-    throw InvalidInput(args.scene, "objects", "--object NAME is required, the scene has: " + names);
-  }
+  const std::vector<std::string> names = queriedObjects(args, scene);
 
   const GridGeometry world = sceneGridGeometry(scene, 1.2);
-  QueryOptions options;
+  AnswerOptions options;
   options.keepLayers = !args.layers.empty();
-  const ObjectArplace arplace = computeObjectArplace(scene, catalog, *object, world, options);
+  options.diagnose = !args.noDiagnosis;
+  options.repellerOptions.radius = args.repellerRadius;
+  QueryAnswer answer = answerQuery(scene, catalog, names, world, options);
+  QueryReport& report = answer.report;
+  if (!report.utilityNote.empty()) std::cerr << "arplace: warning: " << report.utilityNote << '\n';
 
-  QueryReport report;
-  report.object = object->name;
-  report.best = bestPlace(arplace);
-  report.pMax = report.best.p;
-  report.grid = world;
-  report.edgesComputed = arplace.edgesComputed;
-  report.timingMs = arplace.timingMs;
-  if (scene.task.wTime == 0.0 && scene.task.wEnergy == 0.0) {
-    report.utility = report.best.p * scene.task.wSuccess;
-  } else {
-    report.utilityNote = "travel time and energy are not implemented yet (issue 6): best is by probability";
-    std::cerr << "arplace: warning: " << report.utilityNote << '\n';
-  }
-  const auto diagnosisStart = std::chrono::steady_clock::now();
-  report.diagnosis = diagnose(scene, catalog, *object, world, report.pMax).verdict;
-  report.timingMs["diagnosis"] =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - diagnosisStart).count();
-
-  if (!args.grid.empty()) io::saveGrid(arplace.probability, args.grid);
+  const std::string what = names.size() == 2 ? names[0] + " and " + names[1] : names[0];
+  if (!args.grid.empty()) io::saveGrid(answer.probability, args.grid);
   if (!args.png.empty()) {
-    render::Overlay overlay;
-    overlay.scene = &scene;
-    overlay.robotRadius = catalog.robotRadius;
+    render::Overlay overlay = overlayFor(scene, catalog, "ARPlace for " + what, args.repellerRadius);
+    if (!report.scheme.empty()) overlay.title += " (" + report.scheme + ")";
     if (report.best.found) overlay.best = Vector2(report.best.x, report.best.y);
-    overlay.title = "ARPlace for " + object->name;
-    render::writeGridPng(arplace.probability, args.png, render::ColorScale::Probability, overlay);
+    render::writeGridPng(answer.probability, args.png, render::ColorScale::Probability, overlay);
   }
   if (!args.layers.empty()) {
-    for (const Layer& layer : arplace.layers) {
-      render::Overlay overlay;
-      overlay.scene = &scene;
-      overlay.robotRadius = catalog.robotRadius;
-      overlay.title = object->name + ": " + layer.name;
+    std::filesystem::create_directories(args.layers);
+    for (const Layer& layer : answer.layers) {
+      render::Overlay overlay = overlayFor(scene, catalog, what + ": " + layer.name.substr(3), args.repellerRadius);
       render::writeGridPng(layer.grid, std::filesystem::path(args.layers) / (layer.name + ".png"),
                            render::ColorScale::Probability, overlay);
     }
@@ -90,16 +126,30 @@ int runQuery(const QueryArgs& args) {
   if (!args.json.empty()) io::saveQueryReport(report, args.json);
 
   if (args.json != "-") {
-    std::printf("object %s: ", report.object.c_str());
-    if (report.best.found)
+    std::printf("%s %s: ", names.size() == 2 ? "objects" : "object", report.object.c_str());
+    if (!report.best.found) {
+      std::printf("no place with a grasp success probability above 0\n");
+    } else if (names.size() == 2) {
+      std::printf("best place x=%.3f y=%.3f yaw=%.4f p=%.3f, scheme %s (%s: %s arm, %s grasp, edge %d; %s: %s arm, %s grasp, edge %d)\n",
+                  report.best.x, report.best.y, report.best.yaw, report.best.p, report.scheme.c_str(),
+                  report.parts[0].object.c_str(), std::string(toString(report.parts[0].source.arm)).c_str(),
+                  report.parts[0].source.grasp.c_str(), report.parts[0].source.edge, report.parts[1].object.c_str(),
+                  std::string(toString(report.parts[1].source.arm)).c_str(), report.parts[1].source.grasp.c_str(),
+                  report.parts[1].source.edge);
+      std::printf("alone: %s p_max %.3f, %s p_max %.3f\n", report.parts[0].object.c_str(), report.parts[0].pSingleMax,
+                  report.parts[1].object.c_str(), report.parts[1].pSingleMax);
+    } else {
       std::printf("best place x=%.3f y=%.3f yaw=%.4f p=%.3f (%s arm, %s grasp, table %s edge %d, type %s)\n",
                   report.best.x, report.best.y, report.best.yaw, report.best.p,
                   std::string(toString(report.best.source.arm)).c_str(), report.best.source.grasp.c_str(),
                   report.best.source.table.c_str(), report.best.source.edge, report.best.source.type.c_str());
-    else
-      std::printf("no place with a grasp success probability above 0\n");
-    std::printf("p_max %.3f, diagnosis %s, ARPlace computed in %.2f ms (%d edge problems)\n", report.pMax,
-                report.diagnosis.c_str(), arplace.timingMs.at("overall"), arplace.edgesComputed);
+    }
+    std::printf("before obstacles and repeller p_max %.3f; obstacles (%d shapes grown by %.2f m) p_O at best %.3f; "
+                "%zu failure(s) repelled\n",
+                report.obstacles.basicMax, report.obstacles.shapes, report.obstacles.robotRadius,
+                report.obstacles.occupiedAtBest, report.repeller.failures.size());
+    std::printf("p_max %.3f, diagnosis %s, query computed in %.2f ms (%d edge problems)\n", report.pMax,
+                report.diagnosis.c_str(), report.timingMs.at("overall"), report.edgesComputed);
   }
   return 0;
 }
@@ -108,13 +158,20 @@ int runQuery(const QueryArgs& args) {
 
 Runner addQueryCommand(CLI::App& app) {
   auto args = std::make_shared<QueryArgs>();
-  CLI::App* sub = app.add_subcommand("query", "ARPlace for one object: best place, p*, arm, edge, grasp, diagnosis");
+  CLI::App* sub = app.add_subcommand(
+      "query", "ARPlace for one object or two (obstacles, repeller): best place, p*, arm, edge, grasp, scheme, diagnosis");
   sub->add_option("scene", args->scene, "scene file (*.scene.yaml)")->required();
   sub->add_option("--object", args->object, "object name (required when the scene has several)");
-  sub->add_option("--png", args->png, "write the probability grid as a PNG picture");
+  sub->add_option("--objects", args->objects, "two object names A,B: the place to grasp both at once (RL/LR)");
+  sub->add_option("--png", args->png, "write the final probability grid as a PNG picture");
   sub->add_option("--json", args->json, "write the result as JSON ('-' for stdout)");
   sub->add_option("--grid", args->grid, "write the final grid as JSON (OccupancyGrid layout with floats)");
-  sub->add_option("--layers", args->layers, "directory for a PNG of every intermediate grid (must exist)");
+  sub->add_option("--layers", args->layers,
+                  "directory (created if missing) for a PNG of every intermediate grid: per edge, arm and type, "
+                  "merged, unoccupied (1 - p_O), repeller, combined");
+  sub->add_option("--repeller-radius", args->repellerRadius,
+                  "distance at which the repeller of a failure reaches 1 [m] (default 0.25)");
+  sub->add_flag("--no-diagnosis", args->noDiagnosis, "skip the diagnosis (it recomputes the query up to twice)");
   return [args] { return runQuery(*args); };
 }
 

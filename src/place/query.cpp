@@ -55,7 +55,9 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   std::vector<float> bestContribution(world.cellCount(), 0.0f);
   Grid typeGrid(world), edgeWorld(world);
   std::vector<std::int16_t> typeLabel(world.cellCount(), -1);
-  EdgeArplace engine;
+  // One engine per thread, reused across queries: its buffers are warm after the first query (the
+  // steady state of EdgeArplace does not allocate).
+  thread_local EdgeArplace engine;
 
   // Facing directions of the table's edges: edges with one yaw share one arm grid (keepArmGrids).
   std::vector<int> edgeDirection(static_cast<std::size_t>(table->edgeCount()), 0);
@@ -69,36 +71,48 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     edgeDirection[static_cast<std::size_t>(e)] = static_cast<int>(d);
   }
   const std::size_t armCount = scene.task.arms.size();
-  // Per (arm, direction): the type's max over grasps and edges, with its labels, and the best type
-  // contribution so far (to label the weighted sum with its dominant source).
+  // Per (arm, direction) slot, created when its first edge has a boundary: the type's max over
+  // grasps and edges with its labels, and the best type contribution so far (to label the weighted
+  // sum with its dominant source).
+  std::vector<int> slotOf(armCount * directionYaw.size(), -1);
   std::vector<Grid> typeArm;
   std::vector<std::vector<std::int16_t>> typeArmLabel;
   std::vector<std::vector<float>> armBestContribution;
-  if (options.keepArmGrids) {
-    for (std::size_t a = 0; a < armCount; ++a)
-      for (std::size_t d = 0; d < directionYaw.size(); ++d) {
-        ArmDirectionGrid g;
-        g.arm = scene.task.arms[a];
-        g.yaw = directionYaw[d];
-        g.probability.reset(world, 0.0f);
-        g.label.assign(world.cellCount(), -1);
-        out.armGrids.push_back(std::move(g));
-        typeArm.emplace_back(world);
-        typeArmLabel.emplace_back(world.cellCount(), std::int16_t{-1});
-        armBestContribution.emplace_back(world.cellCount(), 0.0f);
-      }
-  }
+  std::vector<char> slotTouched;
+  auto slotFor = [&](std::size_t armIndex, int direction) {
+    int& slot = slotOf[armIndex * directionYaw.size() + static_cast<std::size_t>(direction)];
+    if (slot < 0) {
+      slot = static_cast<int>(out.armGrids.size());
+      ArmDirectionGrid g;
+      g.arm = scene.task.arms[armIndex];
+      g.yaw = directionYaw[static_cast<std::size_t>(direction)];
+      g.probability.reset(world, 0.0f);
+      g.label.assign(world.cellCount(), -1);
+      out.armGrids.push_back(std::move(g));
+      typeArm.emplace_back(world);
+      typeArmLabel.emplace_back(world.cellCount(), std::int16_t{-1});
+      armBestContribution.emplace_back(world.cellCount(), 0.0f);
+      slotTouched.push_back(0);
+    }
+    return static_cast<std::size_t>(slot);
+  };
+  bool typeTouched = false;
 
   for (const auto& [type, typeProbability] : object.types) {
     if (typeProbability <= 0.0) continue;
     const std::vector<std::string>& grasps = catalog.graspsOf(type);
     if (grasps.empty())
       throw InvalidInput("scene", "objects." + object.name + ".types." + type, "type unknown to the model catalog");
-    typeGrid.fill(0.0f);
-    std::fill(typeLabel.begin(), typeLabel.end(), std::int16_t{-1});
+    if (typeTouched) {
+      typeGrid.fill(0.0f);
+      std::fill(typeLabel.begin(), typeLabel.end(), std::int16_t{-1});
+      typeTouched = false;
+    }
     for (std::size_t k = 0; k < typeArm.size(); ++k) {
+      if (!slotTouched[k]) continue;
       typeArm[k].fill(0.0f);
       std::fill(typeArmLabel[k].begin(), typeArmLabel[k].end(), std::int16_t{-1});
+      slotTouched[k] = 0;
     }
     for (const std::string& grasp : grasps) {
       for (std::size_t armIndex = 0; armIndex < armCount; ++armIndex) {
@@ -144,9 +158,11 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
           out.sources.push_back(source);
           const auto sourceIndex = static_cast<std::int16_t>(out.sources.size() - 1);
           maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex);
+          typeTouched = true;
           if (options.keepArmGrids) {
-            const std::size_t k = armIndex * directionYaw.size() + static_cast<std::size_t>(edgeDirection[static_cast<std::size_t>(e)]);
+            const std::size_t k = slotFor(armIndex, edgeDirection[static_cast<std::size_t>(e)]);
             maxIntoLabelled(typeArm[k], typeArmLabel[k], edgeWorld, sourceIndex);
+            slotTouched[k] = 1;
           }
           if (options.keepLayers) {
             std::ostringstream name;
@@ -159,9 +175,9 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     }
     // Weighted sum over types (dissertation 5.7, eq. 5.5).
     const auto start = Clock::now();
-    addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability));
+    if (typeTouched) addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability));
     const std::span<const float> v = typeGrid.data();
-    for (std::size_t i = 0; i < v.size(); ++i) {
+    for (std::size_t i = 0; typeTouched && i < v.size(); ++i) {
       const float c = static_cast<float>(typeProbability) * v[i];
       if (c > bestContribution[i]) {
         bestContribution[i] = c;
@@ -169,6 +185,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       }
     }
     for (std::size_t k = 0; k < typeArm.size(); ++k) {
+      if (!slotTouched[k]) continue;
       ArmDirectionGrid& g = out.armGrids[k];
       addScaledInto(g.probability, typeArm[k], static_cast<float>(typeProbability));
       const std::span<const float> va = typeArm[k].data();

@@ -9,8 +9,14 @@
 
 namespace arplace::io {
 
-/// {"object", "best": {"x", "y", "yaw", "p", "utility", "arm", "edge", "grasp", "scheme", "table",
-/// "type", "found"}, "p_max", "diagnosis", "timing_ms": {...}, "grid": {...}, "edges_computed"}.
+/// {"object", "objects", "best": {"x", "y", "yaw", "p", "utility", "arm", "edge", "grasp", "scheme",
+/// "table", "type", "found"[, "objects": [{"object", "arm", "edge", "grasp", "table", "type", "p",
+/// "p_single_max"}, ...] for two objects]}, "p_max", "diagnosis", "diagnosis_detail": {"verdict",
+/// "p_star", "recomputed", "p_object_reduced", "p_robot_reduced"}, "obstacles": {"shapes",
+/// "robot_radius", "p_occupied_at_best", "p_basic_at_best", "p_basic_max"}, "repeller": {"radius",
+/// "failures", "factor_at_best"}, "timing_ms": {...}, "grid": {...}, "edges_computed"}.
+/// For two objects `best.arm`, `edge`, ... are those of the first object, `best.scheme` is RL or LR
+/// and `objects` gives each object's grasp; for one object `scheme` is null.
 std::string queryReportToJson(const QueryReport& report);
 /// Writes it atomically ("-" writes to stdout).
 void saveQueryReport(const QueryReport& report, const std::filesystem::path& path);

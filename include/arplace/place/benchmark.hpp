@@ -7,7 +7,9 @@
 #include "arplace/geometry/pose.hpp"
 #include "arplace/grid/grid.hpp"
 #include "arplace/gsm/model.hpp"
+#include "arplace/place/catalog.hpp"
 #include "arplace/place/edge_arplace.hpp"
+#include "arplace/place/scene.hpp"
 
 #include <optional>
 #include <string>
@@ -50,12 +52,34 @@ struct BenchmarkRow {
   double p90Ms = 0.0;
   std::optional<double> naiveMedianMs;
   std::optional<double> speedupVsNaive;
+  std::optional<double> dissertationMs;  ///< the dissertation's figure for the same step, when it has one
+  std::string dissertationNote;          ///< where that figure comes from and how it differs
 };
 
 /// Runs the single-edge case `runs` times at each resolution (after one warm-up run) and returns
 /// rows for the steps reconstruct, sum, kernel, condition, resample and overall; the overall rows
-/// carry the naive reference's median and the speed-up, measured interleaved in the same run.
+/// carry the naive reference's median and the speed-up, measured interleaved in the same run, and
+/// every row the dissertation's Fig. 4.12 figure for its step (resample has none).
 std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs);
+
+/// The kitchen of the refinement benchmarks (cf. dissertation Fig. 5.9, 5.11): a 6 m x 5 m room at
+/// 5 cm with ten pieces of furniture (the kitchen table, two counters, a TV table, a cupboard, a
+/// fridge and four chairs), most with uncertain poses (sigma 0.04-0.2 m); objects "cup1" (one type,
+/// known yaw), "obj2" (cup 0.45 / glass 0.55, unknown yaw, sigma 0.12 m) and the two cups "cupA",
+/// "cupB" of Fig. 5.13 0.15 m apart at the table's west edge, handles outward; both arms.
+Scene makeBenchKitchen();
+/// The shipped synthetic side and top models for the right arm (the left arm mirrored), robot radius
+/// 0.25 m, types cup -> side, glass -> top.
+ModelCatalog makeBenchCatalog();
+
+/// Runs the refinement cases `runs` times each (after one warm-up run): "obstacles_kitchen" (the
+/// obstacle grid of makeBenchKitchen: steps rasterize, kernel, condition, merge, overall),
+/// "query_one_object" (obj2: two types, two arms, four edges, obstacles; per-step and overall),
+/// "query_two_objects" (cupA + cupB, eq. 5.4) and "repeller" (one failure on the kitchen grid).
+/// Every case has an "overall" row; none carries a naive reference. `dissertationMs` is set where the
+/// dissertation reports a figure (Fig. 5.12 'big': 135.5 ms with 100 pose samples; 5.3: 89 ms for a
+/// four-edge ARPlace; 5.8: 0.42 ms for the repeller).
+std::vector<BenchmarkRow> runRefinementBenchmark(int runs);
 
 /// Median and the p-th percentile (nearest rank) of a sample; the input is sorted in place.
 double percentile(std::vector<double>& values, double p);

@@ -56,7 +56,8 @@ struct ObjectArplace {
   std::vector<ArplaceSource> sources;
   std::vector<Layer> layers;
   /// Per arm and facing direction (when QueryOptions::keepArmGrids); directions are those of the
-  /// edges of the object's table, edges within 1e-6 rad of one yaw sharing one grid.
+  /// edges of the object's table, edges within 1e-6 rad of one yaw sharing one grid. Only the
+  /// (arm, direction) pairs for which some edge had a boundary are present (the others are 0).
   std::vector<ArmDirectionGrid> armGrids;
   std::map<std::string, double> timingMs;  ///< reconstruct, sum, kernel, condition, resample, merge, overall
   int edgesComputed = 0;
