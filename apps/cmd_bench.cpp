@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <string>
 #include <memory>
 
 namespace arplace::cli {
@@ -42,7 +43,7 @@ int runBench(const BenchArgs& args) {
       std::printf(" %14.3f %9.0fx", *r.naiveMedianMs, *r.speedupVsNaive);
     else
       std::printf(" %14s %10s", "", "");
-    if (r.dissertationMs) std::printf(" %14.1f", *r.dissertationMs);
+    if (r.dissertationMs) std::printf(" %14.2f", *r.dissertationMs);
     std::printf("\n");
     nlohmann::json row = {{"case", r.caseName}, {"step", r.step},        {"resolution", r.resolution},
                           {"samples", r.samples}, {"median_ms", r.medianMs}, {"p10_ms", r.p10Ms},
@@ -57,14 +58,13 @@ int runBench(const BenchArgs& args) {
     }
     out["rows"].push_back(row);
   }
-  std::printf("dissertation figures: ");
-  bool first = true;
+  std::printf("dissertation figures:\n");
+  std::string last;
   for (const BenchmarkRow& r : rows)
-    if (r.dissertationMs && r.step == "overall") {
-      std::printf("%s%s: %s", first ? "" : "; ", r.caseName.c_str(), r.dissertationNote.c_str());
-      first = false;
+    if (r.dissertationMs && r.step == "overall" && r.caseName != last) {
+      std::printf("  %s: %s\n", r.caseName.c_str(), r.dissertationNote.c_str());
+      last = r.caseName;
     }
-  std::printf("\n");
   if (!args.json.empty()) io::writeFileAtomically(args.json, out.dump(2) + "\n");
   return 0;
 }
