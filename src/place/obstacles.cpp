@@ -72,7 +72,7 @@ void rasterizeGrownPolygon(std::span<const Vector2> outline, double radius, int 
   // Orientation: the outward normal is to the right of each edge of a counter-clockwise polygon.
   const double orientation = signedArea(outline) >= 0.0 ? 1.0 : -1.0;
   std::array<Vector2, 4> quad;
-  Polygon disc;
+  thread_local Polygon disc;  // reused: no allocation once warmed up
   disc.reserve(static_cast<std::size_t>(discSides));
   const double rv = radius / std::cos(kPi / discSides);
   for (std::size_t i = 0; i < n; ++i) {
@@ -110,7 +110,10 @@ const Grid& ObstacleGrid::compute(std::span<const ObstacleShape> shapes, const G
     if (shape.outline.size() < 3) continue;
     const Matrix2& cov = shape.covariance;
     const bool uncertain = cov.cwiseAbs().maxCoeff() > 0.0 || !cov.allFinite();
-    if (uncertain) checkCovariance(cov, "scene", shape.name + ".covariance");
+    // 2x2: finite, symmetric, non-negative diagonal and determinant; else the full check throws.
+    const bool plainPsd = cov.allFinite() && cov(0, 1) == cov(1, 0) && cov(0, 0) >= 0.0 && cov(1, 1) >= 0.0 &&
+                          cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(1, 0) >= 0.0;
+    if (uncertain && !plainPsd) checkCovariance(cov, "scene", shape.name + ".covariance");
     // Local lattice: the grown shape's bounding box and the kernel's reach, clipped to the world
     // grown by that reach (cells further out cannot influence a world cell).
     const int kx = kernelReach(cov(0, 0), r, options.truncateSigmas);

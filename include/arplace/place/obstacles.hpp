@@ -66,8 +66,8 @@ struct ObstacleTimings {
   double overall = 0.0;
 };
 
-/// Computes obstacle grids; holds its buffers, so repeated computations of the same scene do not
-/// allocate once warmed up.
+/// Computes obstacle grids; holds its buffers (grids, kernel; the rasteriser's scratch is per
+/// thread), so repeated computations of the same scene reuse them.
 class ObstacleGrid {
  public:
   /// p_O on the cells of `world`, in [0, 1]. Each shape is computed on a local grid aligned with
