@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <iomanip>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -163,6 +164,9 @@ std::string makeMjcf(const RobotDescription& robot, Arm side, const ObjectModel&
 void MjModelDeleter::operator()(mjModel_* model) const { mj_deleteModel(model); }
 
 MjModelPtr loadMjcf(const std::string& xml, std::string_view name) {
+  // MuJoCo's XML compiler is not documented as thread-safe: gathering threads compile one at a time.
+  static std::mutex compiling;
+  const std::lock_guard<std::mutex> lock(compiling);
   // mjVFS is about 2 MB: on the heap.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());

@@ -433,6 +433,11 @@ EpisodeResult MujocoEpisodeRunner::Impl::run(const EpisodeRequest& request) {
     ++trace.steps;
     trace.simulatedS = d->time;
   };
+  // MuJoCo resets diverging simulations with a warning; such an episode tells nothing.
+  const auto unstable = [&]() {
+    return d->warning[mjWARN_BADQACC].number > 0 || d->warning[mjWARN_BADQPOS].number > 0 ||
+           d->warning[mjWARN_BADQVEL].number > 0;
+  };
 
   // Reach: pre-grasp, then grasp.
   for (int phase = 0; phase < 2; ++phase) {
@@ -458,6 +463,7 @@ EpisodeResult MujocoEpisodeRunner::Impl::run(const EpisodeRequest& request) {
         return finish(Outcome::Failure, "controller_stuck");
       }
       step();
+      if (unstable()) return finish(Outcome::Failure, "sim_unstable");
       const int f = contacts();
       if (f & 1) return finish(Outcome::Failure, "arm_collision");
       const bool fingersOnly = (f & 2) == 0;
@@ -488,6 +494,7 @@ EpisodeResult MujocoEpisodeRunner::Impl::run(const EpisodeRequest& request) {
     if (contacts() & 1) return finish(Outcome::Failure, "arm_collision");
   }
   trace.objectRise = objectPos().z() - objectStart.z();
+  if (unstable()) return finish(Outcome::Failure, "sim_unstable");
   if (trace.objectRise > o.liftHeight) return finish(Outcome::Success, "");
   return finish(Outcome::Failure, "slipped");
 }
