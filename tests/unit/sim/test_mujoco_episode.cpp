@@ -45,6 +45,15 @@ TEST(MujocoEpisode, KnownGoodBasePositionSucceeds) {
   EXPECT_NEAR(r.durationS, runner.lastTrace().navigationS + runner.lastTrace().simulatedS, 1e-12);
 }
 
+TEST(MujocoEpisode, LeftArmGraspsTheMirroredTask) {
+  // The mirror image of the known good case: handle to the robot's left, base to the cup's left.
+  MujocoEpisodeRunner runner(b21r());
+  EpisodeRequest r = cupRequest(-0.45, 0.2, kPi / 2.0);
+  r.arm = Arm::Left;
+  const EpisodeResult result = runner.run(r);
+  EXPECT_EQ(result.outcome, Outcome::Success) << result.reason;
+}
+
 TEST(MujocoEpisode, TopGraspOfAGlassSucceeds) {
   MujocoEpisodeRunner runner(b21r());
   EpisodeRequest r = cupRequest(-0.45, 0.1);
