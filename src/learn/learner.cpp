@@ -424,17 +424,23 @@ std::string learnReportMarkdown(const LearnResult& result, const std::string& st
   out << "- experiences: " << result.rows << " rows, " << m.training.executed << " executed, "
       << result.poses.size() << " object poses, " << boundaries << " with a classification boundary\n";
   if (result.skippedYaw > 0) out << "- skipped: " << result.skippedYaw << " rows whose base did not face the table\n";
+  std::size_t numbers = static_cast<std::size_t>(m.mean.size() + m.modes.size() + m.eigenvalues.size() + m.coefficients.size());
+  for (const auto& v : m.domain) numbers += v.size();
+  out << "- model size: " << numbers << " numbers, " << 4 * numbers << " bytes as 32-bit floats\n";
   out << "- landmarks: " << m.landmarkCount << ", kept modes: " << m.modeCount() << " (energy target "
       << fmt("%.3f", result.options.energy) << ")\n\n";
 
   out << "## Runtime (cf. Fig. 3.16)\n\n| Computational step | Time [s] |\n| --- | ---: |\n";
-  for (const StepTiming& t : extraTimings) out << "| " << t.step << " | " << fmt("%.3f", t.seconds) << " |\n";
+  for (const StepTiming& t : extraTimings)
+    if (t.step.rfind("0", 0) == 0) out << "| " << t.step << " | " << fmt("%.3f", t.seconds) << " |\n";
   for (const StepTiming& t : result.timings) {
     const bool bold = t.step == "Overall";
     out << "| " << (bold ? "**" : "") << t.step << (bold ? "**" : "") << " | " << (bold ? "**" : "")
         << fmt("%.3f", t.seconds) << (bold ? "**" : "") << " |\n";
   }
-  out << "\n(" << result.options.jobs << " thread(s) for the per-pose steps.)\n\n";
+  for (const StepTiming& t : extraTimings)
+    if (t.step.rfind("0", 0) != 0) out << "| " << t.step << " | " << fmt("%.3f", t.seconds) << " |\n";
+  out << "\n(" << result.options.jobs << " thread(s) for the per-pose steps; \"Overall\" is steps 1-4 as in Fig. 3.16.)\n\n";
 
   out << "## Classification boundaries (3.3)\n\n";
   out << "libsvm C-SVC, RBF kernel exp(-gamma |a - b|^2), C = " << fmt("%g", m.training.svmC)

@@ -198,6 +198,7 @@ std::string renderBoundariesPng(const std::vector<PosePanel>& panels, const std:
   }
   lo -= Vector2::Constant(0.05);
   hi += Vector2::Constant(0.05);
+  hi.x() = std::max(hi.x(), 0.05);  // show the table edge dx = 0
   int k = 0;
   for (auto& [key, index] : columns) index = k++;
   k = 0;
