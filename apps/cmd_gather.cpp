@@ -20,6 +20,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <utility>
 #include <iostream>
 #include <memory>
 #include <unistd.h>
@@ -36,7 +39,27 @@ struct GatherArgs {
   std::string json;
   std::string report;
   bool quiet = false;
+  bool mpi = false;
 };
+
+// The rank and size of this process under mpirun, from the environment the launcher sets
+// (OpenMPI: OMPI_COMM_WORLD_RANK/SIZE; MPICH and Hydra: PMI_RANK/PMI_SIZE), or nullopt.
+std::optional<GatherShard> mpiShardFromEnvironment() {
+  const auto read = [](const char* name) -> std::optional<int> {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') return std::nullopt;
+    char* end = nullptr;
+    const long n = std::strtol(v, &end, 10);
+    if (*end != '\0' || n < 0 || n > 1000000) return std::nullopt;
+    return static_cast<int>(n);
+  };
+  for (const auto& [rankName, sizeName] :
+       {std::pair{"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, std::pair{"PMI_RANK", "PMI_SIZE"}}) {
+    const auto rank = read(rankName), size = read(sizeName);
+    if (rank && size && *size >= 1 && *rank < *size) return GatherShard{*rank, *size};
+  }
+  return std::nullopt;
+}
 
 std::string clock(double seconds) {
   if (!(seconds >= 0.0) || !std::isfinite(seconds)) return "?";
@@ -57,7 +80,21 @@ nlohmann::json countsJson(const std::map<std::string, long>& counts) {
 
 int runGather(const GatherArgs& args) {
   const io::GatherConfig config = io::loadGatherConfig(args.config);
-  const GatherShard shard = parseShard(args.shard);
+  GatherShard shard = parseShard(args.shard);
+  std::string jsonPath = args.json;
+  if (args.mpi) {
+    // MPI mode: rank r of N processes the shard r/N and all ranks write the one store (SQLite's
+    // locking serialises the batches), so the run leaves one merged store; no MPI library needed.
+    if (args.shard != "0/1") throw InvalidInput("--mpi", "", "give either --mpi or --shard, not both");
+    if (!args.report.empty())
+      throw InvalidInput("--report", "", "not with --mpi: rerun without --mpi and with --report once all ranks are done");
+    const std::optional<GatherShard> rank = mpiShardFromEnvironment();
+    if (!rank)
+      throw InvalidInput("--mpi", "",
+                         "not started by mpirun (no OMPI_COMM_WORLD_RANK/SIZE or PMI_RANK/SIZE in the environment)");
+    shard = *rank;
+    if (!jsonPath.empty() && jsonPath != "-" && shard.count > 1) jsonPath += ".rank" + std::to_string(shard.index);
+  }
   if (args.jobs < 1 || args.jobs > 1024) throw InvalidInput("--jobs", "", "must be in [1, 1024], got " + std::to_string(args.jobs));
   if (args.limit < 0) throw InvalidInput("--limit", "", "must be >= 0, got " + std::to_string(args.limit));
   const RobotDescription robot = io::loadRobot(config.robot);
@@ -111,7 +148,8 @@ int runGather(const GatherArgs& args) {
   if (!args.quiet) {
     options.progress = [&](const GatherProgress& p) {
       const double percent = p.total > 0 ? 100.0 * static_cast<double>(p.done) / static_cast<double>(p.total) : 100.0;
-      std::fprintf(stderr, "%sgather: %ld/%ld%s (%.1f%%), %.1f rows/s, elapsed %s, ETA %s%s", tty ? "\r" : "", p.done,
+      std::fprintf(stderr, "%sgather%s: %ld/%ld%s (%.1f%%), %.1f rows/s, elapsed %s, ETA %s%s", tty ? "\r" : "",
+                   args.mpi ? (" rank " + std::to_string(shard.index)).c_str() : "", p.done,
                    p.total, config.plan.strategy == GatherStrategy::HumanBiased ? "+" : "", percent, p.ratePerS,
                    clock(p.elapsedS).c_str(), clock(p.etaS).c_str(), tty ? "   " : "\n");
       std::fflush(stderr);
@@ -122,11 +160,11 @@ int runGather(const GatherArgs& args) {
   const GatherSummary summary = gather(config.plan, factory, prefilters, store, options);
   if (printed && tty) std::fputc('\n', stderr);
 
-  if (args.json != "-") {
+  if (jsonPath != "-") {
     std::printf("gather %s (shard %d/%d) into %s\n%s", args.config.c_str(), shard.index, shard.count, args.store.c_str(),
                 formatGatherSummary(summary).c_str());
   }
-  if (!args.json.empty()) {
+  if (!jsonPath.empty()) {
     nlohmann::json j;
     j["config"] = args.config;
     j["store"] = args.store;
@@ -149,10 +187,10 @@ int runGather(const GatherArgs& args) {
     j["wall_s"] = summary.wallS;
     j["store_rows"] = store.count();
     const std::string text = j.dump(2) + "\n";
-    if (args.json == "-")
+    if (jsonPath == "-")
       std::fwrite(text.data(), 1, text.size(), stdout);
     else
-      io::writeFileAtomically(args.json, text);
+      io::writeFileAtomically(jsonPath, text);
   }
   if (!args.report.empty()) {
     const std::vector<Experience> rows = designRows(config.plan, store);
@@ -179,6 +217,8 @@ Runner addGatherCommand(CLI::App& app) {
   sub->add_option("--json", args->json, "write the counts as JSON ('-' for stdout)");
   sub->add_option("--report", args->report, "write pictures per object pose and summary.md into this directory");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
+  sub->add_flag("--mpi", args->mpi,
+                "under mpirun: rank r of N gathers shard r/N into the one store (--json FILE gets .rank<r>)");
   return [args] { return runGather(*args); };
 }
 

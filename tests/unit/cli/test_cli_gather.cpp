@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -285,4 +286,36 @@ TEST_F(CliGather, CapabilityMapPrefilterFromAMapFile) {
   const CliRun bad = run("gather " + path("c.yaml") + " --store " + path("t.sqlite"));
   EXPECT_EQ(bad.code, 3) << bad.err;
   EXPECT_NE(bad.err.find("right.capmap"), std::string::npos) << bad.err;
+}
+
+TEST_F(CliGather, TwoRankMpiRunEqualsOneProcess) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+  write("c.yaml", smokeConfig(0.0));
+  ASSERT_EQ(run("gather " + path("c.yaml") + " --store " + path("ref.sqlite") + " --quiet").code, 0);
+  const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
+  const std::string cmd = "mpirun" + root + " --oversubscribe -np 2 " + kCli + " gather " + path("c.yaml") +
+                          " --store " + path("mpi.sqlite") + " --mpi --quiet --json " + path("mpi.json") + " >" +
+                          path("mpi.out") + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream log(path("mpi.out"));
+  std::stringstream ss;
+  ss << log.rdbuf();
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ss.str();
+  // Each rank did its half and wrote its own counts; together one merged store.
+  long requests = 0;
+  for (int rank = 0; rank < 2; ++rank) {
+    std::ifstream jf(path("mpi.json.rank" + std::to_string(rank)));
+    ASSERT_TRUE(jf.good()) << rank << "\n" << ss.str();
+    const nlohmann::json j = nlohmann::json::parse(jf);
+    EXPECT_EQ(j["shard"][0], rank);
+    EXPECT_EQ(j["shard"][1], 2);
+    requests += j["requests"].get<long>();
+  }
+  EXPECT_EQ(requests, 2601);
+  expectSameRows(arplace::io::ExperienceStore(path("ref.sqlite")).read(),
+                 arplace::io::ExperienceStore(path("mpi.sqlite")).read());
+  // Outside mpirun, --mpi is a usage error.
+  const CliRun r = run("gather " + path("c.yaml") + " --store " + path("x.sqlite") + " --mpi");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not started by mpirun"), std::string::npos) << r.err;
 }
