@@ -159,16 +159,20 @@ TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
   const CliRun r = run("bench --runs 3 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
-  int overall = 0;
+  int overall = 0, singleEdgeOverall = 0;
   for (const auto& row : j["rows"]) {
     for (const char* k : {"case", "step", "resolution", "samples", "median_ms", "p90_ms"}) EXPECT_TRUE(row.contains(k));
-    if (row["step"] == "overall") {
-      ++overall;
-      EXPECT_TRUE(row.contains("naive_median_ms"));
+    if (row["step"] != "overall") continue;
+    ++overall;
+    // DESIGN.md §6: the single-edge case's overall rows carry the naive reference and the speed-up.
+    if (row["case"] == "single_edge") {
+      ++singleEdgeOverall;
+      ASSERT_TRUE(row.contains("naive_median_ms"));
       EXPECT_GT(row["speedup_vs_naive"].get<double>(), 1.0);
     }
   }
-  EXPECT_EQ(overall, 2);  // 5 cm and 2.5 cm
+  EXPECT_EQ(singleEdgeOverall, 2);  // 5 cm and 2.5 cm
+  EXPECT_GE(overall, singleEdgeOverall);
 }
 
 }  // namespace
