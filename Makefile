@@ -7,6 +7,7 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 20
+FUZZ_TARGETS := gsm_json scene_yaml catalog_yaml grid_json
 CMAKE_FLAGS ?=
 
 # Debian 12 packages the build, tests and demo need (README: "Dependencies").
@@ -58,8 +59,8 @@ sanitize: deps
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DARPLACE_BUILD_FUZZ=ON -DARPLACE_BUILD_TESTS=OFF -DARPLACE_BUILD_BENCH=OFF -DARPLACE_BUILD_APPS=OFF
-	cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@set -eo pipefail; for f in gsm_json scene_yaml catalog_yaml grid_json; do \
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@set -eo pipefail; for f in $(FUZZ_TARGETS); do \
 	  corpus=$(FUZZ_BUILD)/corpus_$$f; mkdir -p $$corpus; \
 	  cp tests/fuzz/seeds/$$f/* $$corpus/ 2>/dev/null || true; \
 	  echo "fuzzing $$f for $(FUZZ_SECONDS) s"; \
