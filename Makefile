@@ -53,7 +53,12 @@ consumer: build
 sanitize: deps
 	cmake -S . -B $(ASAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DARPLACE_SANITIZE=ON -DARPLACE_BUILD_BENCH=OFF
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	# Debian's liborocos-kdl (uninstrumented) frees Eigen buffers that instrumented code allocated:
+	# ASan reports a bad-free inside KDL's JacobiSVD. The KDL-based capability-map tests therefore
+	# run in the release build only (known gap, see the issue note); everything else runs here.
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS) \
+	  -E '^(ArmKinematics|CapabilityLookup|CapabilityMap|CapabilityMapPrefilter|GraspInBase|ReachabilityScores|ToolOrientation|ShippedRobot)\.'
+
 
 # Every parser under libFuzzer for a bounded time, starting from the shipped files.
 fuzz: deps
