@@ -88,6 +88,17 @@ if(ARPLACE_SIM_SOURCES)
   list(APPEND ARPLACE_LIBRARIES arplace_sim)
 endif()
 
+# Evaluation (dissertation 4.5, 6.3.6, 5.6.3): strategy comparisons executed in the simulator.
+file(GLOB ARPLACE_EVAL_SOURCES CONFIGURE_DEPENDS src/eval/*.cpp)
+if(ARPLACE_EVAL_SOURCES AND TARGET arplace_sim)
+  add_library(arplace_eval ${ARPLACE_EVAL_SOURCES})
+  add_library(arplace::eval ALIAS arplace_eval)
+  set_target_properties(arplace_eval PROPERTIES EXPORT_NAME eval)
+  target_link_libraries(arplace_eval PUBLIC arplace arplace_sim PRIVATE arplace_io arplace_render nlohmann_json::nlohmann_json yaml-cpp)
+  arplace_set_warnings(arplace_eval)
+  list(APPEND ARPLACE_LIBRARIES arplace_eval)
+endif()
+
 foreach(t ${ARPLACE_LIBRARIES})
   if(ARPLACE_SANITIZE)
     target_compile_options(${t} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -7,7 +7,7 @@ add_executable(arplace_tests ${ARPLACE_TEST_SOURCES})
 target_include_directories(arplace_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(arplace_tests PRIVATE arplace::arplace arplace::io arplace::render GTest::gtest GTest::gmock GTest::gtest_main
   nlohmann_json::nlohmann_json)
-foreach(optional arplace_learn arplace_sim)
+foreach(optional arplace_learn arplace_sim arplace_eval)
   if(TARGET ${optional})
     target_link_libraries(arplace_tests PRIVATE ${optional})
   endif()
