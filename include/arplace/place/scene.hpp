@@ -59,6 +59,12 @@ struct TaskWeights {
   double wSuccess = 30.0;  ///< [s]
   double wTime = 0.0;      ///< [1]
   double wEnergy = 0.0;
+  /// Time of one manipulation step (a grasp or a put-down) in plans (utility/plans.hpp,
+  /// dissertation 7.5.2: 20 s) [s]; file `task.manipulation_s`.
+  double manipulationSeconds = 20.0;
+  /// Transformational rule of 5.6.3.3: grasp both objects from one place when p12 there is at
+  /// least this; file `task.two_object_threshold`, in [0, 1].
+  double twoObjectThreshold = 0.85;
 };
 
 /// Grid settings: resolution and optional world bounds [xmin, ymin, xmax, ymax].
