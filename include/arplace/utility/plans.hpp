@@ -45,7 +45,8 @@
 /// lattice of travel_time.hpp a reversed path has the same time, so this equals a forward run from
 /// each place (the put-down cell must be passable; a leg from a blocked cell falls back to a
 /// forward run). Other legs start a forward run from their start pose (the robot's: reused when
-/// given). A full evaluation is at most 5 Dijkstra runs besides the robot's.
+/// given). A full evaluation is at most 6 Dijkstra runs besides the robot's (from the put-down pose
+/// forwards and backwards, and from each first-grasp place of C and D).
 ///
 /// Core library: no I/O.
 
@@ -192,6 +193,12 @@ struct TwoObjectPlans {
 TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
                              const BothPlaceGrid& both, const TravelTimeField* fromRobot = nullptr,
                              TravelTimePlanner* planner = nullptr);
+
+/// u(plan) of the file comment [s]: (pFirst + pSecond) * w_S - w_T * seconds - w_E * joules / P (the
+/// energy term dropped when w_E = 0); -infinity when seconds is not finite.
+/// @throws PreconditionError for a negative or non-finite weight, or P <= 0 while w_E > 0
+double planUtility(double pFirst, double pSecond, double seconds, double joules, const TaskWeights& task,
+                   const EnergyModel& energy = {});
 
 /// The selector of 5.6.3.3 alone on evaluated plans: E when its p12 >= threshold, else the best of
 /// A-D; nullopt when the chosen family has no feasible plan.
