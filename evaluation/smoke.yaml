@@ -1,0 +1,22 @@
+# A tiny version of evaluation/placement.yaml that runs in seconds (used by the command-line
+# test): checks the machinery, not the outcome.
+# Run:  arplace evaluate evaluation/smoke.yaml --out /tmp/arplace-smoke
+version: 1
+seed: 7
+robot: ../robots/b21r.yaml
+models: ../models
+capability_map: ../maps/b21r_right.capmap
+object: cup
+grasp: side
+arm: right
+runner: mujoco
+placement:
+  trials: 3
+  strategies: [ARPLACE, FIXED, INVERSE_REACHABILITY, NEAREST_REACHABLE]
+  object: {dx: [0.10, 0.35], dpsi: [-2.0944, -1.0472]}
+  start: {dx: [-2.0, -1.5], dy: [-1.0, 1.0], yaw: [-0.5, 0.5]}
+  sweeps:
+    object: {sigma_obj: [0.0, 0.10], sigma_rob: 0.05}
+    robot:  {sigma_rob: [0.10], sigma_obj: 0.05}
+    both:   {sigma: [0.10]}
+  arplace: {samples: 50, resolution: 0.05}

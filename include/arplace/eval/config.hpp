@@ -1,0 +1,71 @@
+#pragma once
+/// @file config.hpp
+/// Evaluation configurations (`evaluation/*.yaml`, DESIGN.md §6, docs/evaluation.md): the robot
+/// file, the model directory, the capability map, the object, grasp and arm, the episode runner,
+/// the seed, and one section per study (`placement`, dissertation 4.5). Strict like the gather
+/// configs: unknown or duplicate fields, wrong types, non-finite numbers and inconsistent values
+/// are errors whose message names the file, the dotted field path, the value, line and column.
+/// `prepareEvaluation` loads what the config names and checks that it fits together.
+
+#include "arplace/eval/placement.hpp"
+#include "arplace/place/catalog.hpp"
+#include "arplace/robot/robot.hpp"
+#include "arplace/sim/analytic_runner.hpp"
+#include "arplace/sim/capability_map.hpp"
+#include "arplace/sim/mujoco_episode.hpp"
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace arplace {
+
+/// The episode runner of an evaluation: the MuJoCo physics, or the analytic stand-in
+/// (sim/analytic_runner.hpp, for tests of the machinery only).
+enum class EvaluationRunner { Mujoco, Analytic };
+
+struct EvaluationConfig {
+  std::string source;                      ///< the file, for messages
+  std::filesystem::path robot;             ///< robot file, resolved against the config's directory
+  std::filesystem::path models;            ///< directory with catalog.yaml, resolved
+  std::optional<std::filesystem::path> capabilityMap;  ///< map of the config's arm, resolved
+  EvaluationRunner runner = EvaluationRunner::Mujoco;
+  MujocoEpisodeOptions mujoco;             ///< runner: {mujoco: {...}}
+  AnalyticRunnerOptions analytic;          ///< runner: {analytic: {...}}
+  bool graspGiven = false;                 ///< false: the catalog's first grasp of the object type
+  /// The placement study; seed, object, grasp and arm come from the top level. robotRadius and
+  /// tableHeight are filled by prepareEvaluation from the robot file and the runner.
+  std::optional<PlacementConfig> placement;
+};
+
+/// Parses a configuration; relative paths are resolved against `baseDir`.
+/// @throws arplace::InvalidInput naming source, field and problem
+EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source,
+                                       const std::filesystem::path& baseDir);
+/// Reads and parses a file (paths relative to its directory).
+/// @throws arplace::InvalidInput when it cannot be read or is invalid
+EvaluationConfig loadEvaluationConfig(const std::filesystem::path& path);
+
+/// What a configuration names, loaded and checked.
+struct EvaluationSetup {
+  EvaluationConfig config;   ///< with placement completed (grasp, robotRadius, tableHeight)
+  RobotDescription robot;
+  ModelCatalog catalog;
+  std::optional<CapabilityMap> map;
+  EpisodeRunnerFactory runnerFactory;
+  /// Per model file used: its `note` (e.g. "SYNTHETIC, not learned: ..."), "" when it has none.
+  std::map<std::string, std::string> modelNotes;
+  /// The strategies' resources; they point into this setup (do not move it while they are used).
+  PlacementResources resources() const;
+};
+
+/// Loads the robot, the catalog and its models, the capability map, and makes the runner factory.
+/// @throws arplace::InvalidInput (naming the config and field) for a robot without the arm, an
+///         object type unknown to the catalog, a grasp without a model, a missing capability map
+///         for a strategy that needs one; arplace::ModelError for unreadable or incompatible
+///         model or map files
+EvaluationSetup prepareEvaluation(const EvaluationConfig& config);
+
+}  // namespace arplace

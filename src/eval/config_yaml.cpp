@@ -1,0 +1,473 @@
+#include "arplace/eval/config.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/io/atomic_file.hpp"
+#include "arplace/io/capability_map_file.hpp"
+#include "arplace/io/catalog_yaml.hpp"
+#include "arplace/io/robot_yaml.hpp"
+#include "arplace/sim/gather.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+#include <utility>
+
+namespace arplace {
+namespace {
+
+// The conventions of the gather and scene configs (io/gather_config_yaml.cpp): strict maps, numbers
+// in the YAML 1.2 core schema, messages "source: field.path: problem (line L, column C)".
+
+std::string quoteForMessage(const std::string& s) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
+  }
+  if (s.size() > kMax) out += "...";
+  return out + "'";
+}
+
+std::string describe(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: return quoteForMessage(n.Scalar());
+    case YAML::NodeType::Sequence: return "a sequence of " + std::to_string(n.size()) + " entries";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+std::string location(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.is_null()) return "";
+  return " (line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1) + ")";
+}
+
+std::string join(std::string_view path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  return std::string(path) + "." + std::string(key);
+}
+
+std::string at(std::string_view path, std::size_t i) { return std::string(path) + "[" + std::to_string(i) + "]"; }
+
+bool parseDouble(std::string_view text, double& out) {
+  std::string_view t = text;
+  bool negative = false;
+  if (!t.empty() && (t.front() == '+' || t.front() == '-')) {
+    negative = t.front() == '-';
+    t.remove_prefix(1);
+  }
+  if (t.empty() || t.front() == '+' || t.front() == '-') return false;
+  double v = 0.0;
+  const auto res = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
+  if (res.ptr != t.data() + t.size() || res.ec != std::errc()) return false;
+  out = negative ? -v : v;
+  return true;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string_view source) : source_(source) {}
+
+  [[noreturn]] void fail(const std::string& field, const std::string& problem, const YAML::Node& node) const {
+    throw InvalidInput(source_, field, problem + location(node));
+  }
+
+  static bool plainOrNumericTag(const YAML::Node& n) {
+    const std::string& tag = n.Tag();
+    return tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
+  }
+
+  double number(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected a number, got " + describe(n), n);
+    double v = 0.0;
+    if (!parseDouble(n.Scalar(), v) || !std::isfinite(v)) fail(path, "expected a finite number, got " + describe(n), n);
+    return v;
+  }
+
+  double nonNegative(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (v < 0.0) fail(path, "must be >= 0, got " + describe(n), n);
+    return v;
+  }
+
+  double positive(const YAML::Node& n, const std::string& path) const {
+    const double v = number(n, path);
+    if (!(v > 0.0)) fail(path, "must be > 0, got " + describe(n), n);
+    return v;
+  }
+
+  std::int64_t integer(const YAML::Node& n, const std::string& path, std::int64_t lo, std::int64_t hi) const {
+    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected an integer, got " + describe(n), n);
+    std::string_view t = n.Scalar();
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    std::int64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+      fail(path, "expected an integer, got " + describe(n), n);
+    if (v < lo || v > hi)
+      fail(path, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + describe(n), n);
+    return v;
+  }
+
+  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected a non-negative integer, got " + describe(n), n);
+    std::string_view t = n.Scalar();
+    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+    std::uint64_t v = 0;
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
+      fail(path, "expected a non-negative 64-bit integer, got " + describe(n), n);
+    return v;
+  }
+
+  std::string name(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) fail(path, "expected a string, got " + describe(n), n);
+    if (n.Scalar().empty()) fail(path, "must not be empty", n);
+    return n.Scalar();
+  }
+
+  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsSequence()) fail(path, "expected a sequence, got " + describe(n), n);
+    std::vector<YAML::Node> out;
+    for (const YAML::Node& e : n) out.push_back(e);
+    return out;
+  }
+
+  /// [min, max] or a single number (min = max).
+  UniformRange range(const YAML::Node& n, const std::string& path) const {
+    if (n.IsScalar()) {
+      const double v = number(n, path);
+      return {v, v};
+    }
+    const auto s = sequence(n, path);
+    if (s.size() != 2) fail(path, "expected [min, max] (2 numbers), got " + std::to_string(s.size()) + " entries", n);
+    UniformRange r{number(s[0], at(path, 0)), number(s[1], at(path, 1))};
+    if (r.min > r.max) fail(path, "min " + s[0].Scalar() + " must be <= max " + s[1].Scalar(), n);
+    return r;
+  }
+
+  /// A list of standard deviations (>= 0, at most 100 levels) or a single number.
+  std::vector<double> sigmas(const YAML::Node& n, const std::string& path) const {
+    if (n.IsScalar()) return {nonNegative(n, path)};
+    const auto s = sequence(n, path);
+    if (s.empty()) fail(path, "at least one level", n);
+    if (s.size() > 100) fail(path, "at most 100 levels, got " + std::to_string(s.size()), n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < s.size(); ++i) out.push_back(nonNegative(s[i], at(path, i)));
+    return out;
+  }
+
+ private:
+  std::string_view source_;
+};
+
+class MapView {
+ public:
+  MapView(const Reader& r, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
+      : reader_(r), node_(node), path_(std::move(path)) {
+    if (!node.IsMap()) reader_.fail(path_.empty() ? "(top level)" : path_, "expected a map, got " + describe(node), node);
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) reader_.fail(path_, "field names must be strings, got " + describe(key), key);
+      const std::string& k = key.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), std::string_view(k)) == allowed.end()) {
+        std::string known;
+        for (std::string_view a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+        reader_.fail(join(path_, k), "unknown field (known fields: " + known + ")", key);
+      }
+      for (const auto& e : entries_)
+        if (e.first == k) reader_.fail(join(path_, k), "duplicate field", key);
+      entries_.emplace_back(k, it->second);
+    }
+  }
+
+  std::optional<YAML::Node> get(std::string_view key) const {
+    for (const auto& e : entries_)
+      if (e.first == key && !e.second.IsNull()) return e.second;
+    return std::nullopt;
+  }
+
+  YAML::Node require(std::string_view key) const {
+    for (const auto& e : entries_)
+      if (e.first == key && !e.second.IsNull()) return e.second;
+    reader_.fail(join(path_, key), "missing field", node_);
+  }
+
+  std::string path(std::string_view key) const { return join(path_, key); }
+  std::size_t size() const { return entries_.size(); }
+  const std::pair<std::string, YAML::Node>& entry(std::size_t i) const { return entries_[i]; }
+
+ private:
+  const Reader& reader_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<std::pair<std::string, YAML::Node>> entries_;
+};
+
+void parseMujocoOptions(const Reader& r, const YAML::Node& n, const std::string& path, MujocoEpisodeOptions& o) {
+  if (n.IsNull()) return;
+  const MapView m(r, n, path, {"table_height", "nav_position_sigma", "nav_heading_sigma", "max_reach_time", "lift_height"});
+  if (auto v = m.get("table_height")) o.tableHeight = r.positive(*v, m.path("table_height"));
+  if (auto v = m.get("nav_position_sigma")) o.navPositionSigma = r.nonNegative(*v, m.path("nav_position_sigma"));
+  if (auto v = m.get("nav_heading_sigma")) o.navHeadingSigma = r.nonNegative(*v, m.path("nav_heading_sigma"));
+  if (auto v = m.get("max_reach_time")) o.maxReachTime = r.positive(*v, m.path("max_reach_time"));
+  if (auto v = m.get("lift_height")) o.liftHeight = r.positive(*v, m.path("lift_height"));
+}
+
+void parseAnalyticOptions(const Reader& r, const YAML::Node& n, const std::string& path, AnalyticRunnerOptions& o) {
+  if (n.IsNull()) return;
+  const MapView m(r, n, path, {"nav_position_sigma", "nav_heading_sigma", "max_heading_error", "failure_rate", "base_radius"});
+  if (auto v = m.get("nav_position_sigma")) o.navPositionSigma = r.nonNegative(*v, m.path("nav_position_sigma"));
+  if (auto v = m.get("nav_heading_sigma")) o.navHeadingSigma = r.nonNegative(*v, m.path("nav_heading_sigma"));
+  if (auto v = m.get("max_heading_error")) o.maxHeadingError = r.nonNegative(*v, m.path("max_heading_error"));
+  if (auto v = m.get("failure_rate")) {
+    o.failureRate = r.number(*v, m.path("failure_rate"));
+    if (o.failureRate < 0.0 || o.failureRate > 1.0) r.fail(m.path("failure_rate"), "must be in [0, 1], got " + describe(*v), *v);
+  }
+  if (auto v = m.get("base_radius")) o.baseRadius = r.positive(*v, m.path("base_radius"));
+}
+
+void parseRunner(const Reader& r, const YAML::Node& n, EvaluationConfig& config) {
+  if (n.IsScalar()) {
+    if (n.Scalar() == "mujoco") config.runner = EvaluationRunner::Mujoco;
+    else if (n.Scalar() == "analytic") config.runner = EvaluationRunner::Analytic;
+    else r.fail("runner", "unknown runner " + describe(n) + " (expected mujoco or analytic)", n);
+    return;
+  }
+  const MapView m(r, n, "runner", {"mujoco", "analytic"});
+  if (m.size() != 1) r.fail("runner", "give exactly one runner (mujoco or analytic)", n);
+  if (m.entry(0).first == "mujoco") {
+    config.runner = EvaluationRunner::Mujoco;
+    parseMujocoOptions(r, m.entry(0).second, "runner.mujoco", config.mujoco);
+  } else {
+    config.runner = EvaluationRunner::Analytic;
+    parseAnalyticOptions(r, m.entry(0).second, "runner.analytic", config.analytic);
+  }
+}
+
+void parseSweeps(const Reader& r, const YAML::Node& n, PlacementConfig& p) {
+  const MapView m(r, n, "placement.sweeps", {"object", "robot", "both"});
+  if (m.size() == 0) r.fail("placement.sweeps", "give at least one of object, robot, both", n);
+  if (auto v = m.get("object")) {
+    const MapView s(r, *v, "placement.sweeps.object", {"sigma_obj", "sigma_rob"});
+    const double rob = r.nonNegative(s.require("sigma_rob"), s.path("sigma_rob"));
+    for (double obj : r.sigmas(s.require("sigma_obj"), s.path("sigma_obj"))) p.levels.push_back({SweepKind::Object, obj, rob});
+  }
+  if (auto v = m.get("robot")) {
+    const MapView s(r, *v, "placement.sweeps.robot", {"sigma_obj", "sigma_rob"});
+    const double obj = r.nonNegative(s.require("sigma_obj"), s.path("sigma_obj"));
+    for (double rob : r.sigmas(s.require("sigma_rob"), s.path("sigma_rob"))) p.levels.push_back({SweepKind::Robot, obj, rob});
+  }
+  if (auto v = m.get("both")) {
+    const MapView s(r, *v, "placement.sweeps.both", {"sigma"});
+    for (double sigma : r.sigmas(s.require("sigma"), s.path("sigma"))) p.levels.push_back({SweepKind::Both, sigma, sigma});
+  }
+}
+
+PlacementConfig parsePlacement(const Reader& r, const YAML::Node& n) {
+  const MapView m(r, n, "placement",
+                  {"trials", "strategies", "object", "start", "sigma_obj_yaw", "sigma_rob_yaw", "sweeps", "arplace", "fixed",
+                   "candidates"});
+  PlacementConfig p;
+  p.trials = static_cast<int>(r.integer(m.require("trials"), m.path("trials"), 1, 1000000));
+  if (auto v = m.get("strategies")) {
+    p.strategies.clear();
+    const std::string path = m.path("strategies");
+    const auto s = r.sequence(*v, path);
+    if (s.empty()) r.fail(path, "at least one strategy", *v);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::string name = r.name(s[i], at(path, i));
+      const std::optional<PlacementStrategy> strategy = placementStrategyFromString(name);
+      if (!strategy)
+        r.fail(at(path, i),
+               "unknown strategy " + quoteForMessage(name) + " (expected ARPLACE, FIXED, INVERSE_REACHABILITY or NEAREST_REACHABLE)",
+               s[i]);
+      if (std::find(p.strategies.begin(), p.strategies.end(), *strategy) != p.strategies.end())
+        r.fail(at(path, i), "strategy " + name + " listed twice", s[i]);
+      p.strategies.push_back(*strategy);
+    }
+  }
+  if (auto v = m.get("object")) {
+    const MapView o(r, *v, "placement.object", {"dx", "dpsi"});
+    if (auto x = o.get("dx")) p.objectDx = r.range(*x, o.path("dx"));
+    if (auto x = o.get("dpsi")) {
+      p.objectDpsi = r.range(*x, o.path("dpsi"));
+      if (p.objectDpsi.max - p.objectDpsi.min > 2.0 * kPi + 1e-9)
+        r.fail(o.path("dpsi"), "an angle range must span at most 2 pi rad", *x);
+    }
+  }
+  if (auto v = m.get("start")) {
+    const MapView o(r, *v, "placement.start", {"dx", "dy", "yaw"});
+    if (auto x = o.get("dx")) p.startDx = r.range(*x, o.path("dx"));
+    if (auto x = o.get("dy")) p.startDy = r.range(*x, o.path("dy"));
+    if (auto x = o.get("yaw")) p.startYaw = r.range(*x, o.path("yaw"));
+  }
+  if (auto v = m.get("sigma_obj_yaw")) p.sigmaObjYaw = r.nonNegative(*v, m.path("sigma_obj_yaw"));
+  if (auto v = m.get("sigma_rob_yaw")) p.sigmaRobYaw = r.nonNegative(*v, m.path("sigma_rob_yaw"));
+  parseSweeps(r, m.require("sweeps"), p);
+  if (auto v = m.get("arplace")) {
+    const MapView o(r, *v, "placement.arplace", {"samples", "resolution"});
+    if (auto x = o.get("samples")) p.arplace.samples = static_cast<int>(r.integer(*x, o.path("samples"), 1, 100000));
+    if (auto x = o.get("resolution")) {
+      p.arplace.resolution = r.positive(*x, o.path("resolution"));
+      if (p.arplace.resolution > 1.0) r.fail(o.path("resolution"), "must be at most 1 m, got " + describe(*x), *x);
+    }
+  }
+  if (auto v = m.get("fixed")) {
+    const MapView o(r, *v, "placement.fixed", {"sum_dx", "dy"});
+    if (auto x = o.get("sum_dx")) p.fixed.sumDx = r.number(*x, o.path("sum_dx"));
+    if (auto x = o.get("dy")) p.fixed.dy = r.number(*x, o.path("dy"));
+  }
+  if (auto v = m.get("candidates")) {
+    const MapView o(r, *v, "placement.candidates", {"step", "dx_min", "dy", "clearance"});
+    if (auto x = o.get("step")) {
+      p.candidates.step = r.positive(*x, o.path("step"));
+      if (p.candidates.step < 0.005) r.fail(o.path("step"), "must be at least 0.005 m, got " + describe(*x), *x);
+    }
+    if (auto x = o.get("dx_min")) p.candidates.dxMin = r.number(*x, o.path("dx_min"));
+    if (auto x = o.get("dy")) {
+      const UniformRange dy = r.range(*x, o.path("dy"));
+      p.candidates.dyMin = dy.min;
+      p.candidates.dyMax = dy.max;
+    }
+    if (auto x = o.get("clearance")) p.candidates.clearance = r.nonNegative(*x, o.path("clearance"));
+  }
+  return p;
+}
+
+}  // namespace
+
+EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
+  const Reader r(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw InvalidInput(source, "", "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ", column " +
+                                       std::to_string(e.mark.column + 1) + ")");
+  }
+  if (!root || root.IsNull()) throw InvalidInput(source, "", "empty configuration");
+  const MapView m(r, root, "",
+                  {"version", "seed", "robot", "models", "capability_map", "object", "grasp", "arm", "runner", "placement",
+                   "utility", "two_objects"});
+  EvaluationConfig config;
+  config.source = std::string(source);
+  if (auto v = m.get("version"))
+    if (r.integer(*v, "version", std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()) != 1)
+      r.fail("version", "unsupported version " + describe(*v) + " (expected 1)", *v);
+  const std::uint64_t seed = r.unsignedInteger(m.require("seed"), "seed");
+  config.robot = baseDir / r.name(m.require("robot"), "robot");
+  config.models = baseDir / r.name(m.require("models"), "models");
+  if (auto v = m.get("capability_map")) config.capabilityMap = baseDir / r.name(*v, "capability_map");
+  const std::string object = r.name(m.require("object"), "object");
+  std::string grasp;
+  if (auto v = m.get("grasp")) {
+    grasp = r.name(*v, "grasp");
+    config.graspGiven = true;
+  }
+  const YAML::Node armNode = m.require("arm");
+  const std::optional<Arm> arm = armFromString(r.name(armNode, "arm"));
+  if (!arm) r.fail("arm", "expected right or left, got " + describe(armNode), armNode);
+  if (auto v = m.get("runner")) parseRunner(r, *v, config);
+  for (const char* study : {"utility", "two_objects"})
+    if (auto v = m.get(study))
+      r.fail(study, "this study is not implemented yet (issue 7); remove the section", *v);
+  if (auto v = m.get("placement")) {
+    PlacementConfig p = parsePlacement(r, *v);
+    p.seed = seed;
+    p.object = object;
+    p.grasp = grasp;
+    p.arm = *arm;
+    config.placement = std::move(p);
+  } else {
+    r.fail("placement", "missing field (the placement study is the only one implemented)", root);
+  }
+  return config;
+}
+
+EvaluationConfig loadEvaluationConfig(const std::filesystem::path& path) {
+  const std::string text = io::readFile(path);
+  return parseEvaluationConfig(text, path.string(), path.parent_path());
+}
+
+PlacementResources EvaluationSetup::resources() const {
+  PlacementResources r;
+  if (config.placement) {
+    r.model = catalog.find(config.placement->grasp, config.placement->arm);
+    if (r.model == nullptr) {
+      r.model = catalog.find(config.placement->grasp, config.placement->arm == Arm::Right ? Arm::Left : Arm::Right);
+      r.mirrorModel = r.model != nullptr;
+    }
+  }
+  if (map) r.map = &*map;
+  return r;
+}
+
+EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
+  EvaluationSetup setup;
+  setup.config = config;
+  const std::string& src = config.source;
+  setup.robot = io::loadRobot(config.robot);
+  if (!config.placement) throw InvalidInput(src, "placement", "missing field");
+  PlacementConfig& p = *setup.config.placement;
+  const ArmDescription* arm = setup.robot.arm(p.arm);
+  if (arm == nullptr)
+    throw InvalidInput(src, "arm", "the robot " + config.robot.string() + " has no " + std::string(toString(p.arm)) + " arm");
+  setup.catalog = io::loadCatalog(config.models);
+  const std::vector<std::string>& grasps = setup.catalog.graspsOf(p.object);
+  if (grasps.empty())
+    throw InvalidInput(src, "object", "type '" + p.object + "' unknown to the model catalog " + (config.models / "catalog.yaml").string());
+  if (!config.graspGiven) p.grasp = grasps.front();
+  if (std::find(grasps.begin(), grasps.end(), p.grasp) == grasps.end())
+    throw InvalidInput(src, "grasp", "'" + p.grasp + "' is not a grasp of type '" + p.object + "' in the model catalog");
+  EpisodeRequest probe;
+  probe.grasp = p.grasp;
+  probe.object = p.object;
+  probe.arm = p.arm;
+  probe.objDx = 0.2;
+  if (!requestGraspPose(probe, config.mujoco.tableHeight))
+    throw InvalidInput(src, "object", "the simulator has no object '" + p.object + "' with grasp '" + p.grasp + "'");
+  p.robotRadius = setup.robot.baseRadius;
+  p.tableHeight = config.mujoco.tableHeight;
+  for (const auto& [grasp, arms] : setup.catalog.models)
+    if (grasp == p.grasp)
+      for (const auto& [side, model] : arms) setup.modelNotes[grasp + "_" + std::string(toString(side))] = model.note;
+  const bool needsMap = std::any_of(p.strategies.begin(), p.strategies.end(), [](PlacementStrategy s) {
+    return s == PlacementStrategy::InverseReachability || s == PlacementStrategy::NearestReachable;
+  });
+  if (config.capabilityMap) {
+    CapabilityMap map = io::loadCapabilityMap(*config.capabilityMap);
+    if (map.header().side != p.arm)
+      throw InvalidInput(src, "capability_map", "the map " + config.capabilityMap->string() + " is of the " +
+                                                    std::string(toString(map.header().side)) + " arm, the config's arm is " +
+                                                    std::string(toString(p.arm)));
+    requireCompatible(map, setup.robot, *arm, config.capabilityMap->string());
+    setup.map = std::move(map);
+  } else if (needsMap) {
+    throw InvalidInput(src, "capability_map", "missing field (INVERSE_REACHABILITY and NEAREST_REACHABLE need the map of the arm)");
+  }
+  if (std::find(p.strategies.begin(), p.strategies.end(), PlacementStrategy::Arplace) != p.strategies.end() &&
+      setup.resources().model == nullptr)
+    throw InvalidInput(src, "grasp", "no success model for grasp '" + p.grasp + "' in " + config.models.string());
+  const std::string problem = validatePlacementConfig(p);
+  if (!problem.empty()) {
+    const std::size_t colon = problem.find(": ");
+    if (colon == std::string::npos) throw InvalidInput(src, "placement", problem);
+    throw InvalidInput(src, "placement." + problem.substr(0, colon), problem.substr(colon + 2));
+  }
+  if (config.runner == EvaluationRunner::Analytic)
+    setup.runnerFactory = analyticRunnerFactory(config.analytic);
+  else
+    setup.runnerFactory = mujocoRunnerFactory(setup.robot, config.mujoco);
+  return setup;
+}
+
+}  // namespace arplace

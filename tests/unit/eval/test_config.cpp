@@ -1,0 +1,162 @@
+// Evaluation configs: the shipped ones parse, and bad ones give one clear error naming the file,
+// the field and the value.
+#include "arplace/error.hpp"
+#include "arplace/eval/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace arplace {
+namespace {
+
+const std::filesystem::path kSource = ARPLACE_SOURCE_DIR;
+const std::filesystem::path kEvaluationDir = kSource / "evaluation";
+
+const std::string kGood = R"(version: 1
+seed: 5
+robot: ../robots/b21r.yaml
+models: ../models
+capability_map: ../maps/b21r_right.capmap
+object: cup
+arm: right
+runner: analytic
+placement:
+  trials: 4
+  object: {dx: [0.1, 0.3], dpsi: -1.5708}
+  sweeps:
+    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}
+    both: {sigma: 0.2}
+)";
+
+EvaluationConfig parse(const std::string& yaml) { return parseEvaluationConfig(yaml, "eval.yaml", kEvaluationDir); }
+
+// The message of the InvalidInput that parsing `yaml` throws ("" when it does not throw).
+std::string errorOf(const std::string& yaml) {
+  try {
+    parse(yaml);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(EvaluationConfig, ParsesAGoodConfig) {
+  const EvaluationConfig c = parse(kGood);
+  EXPECT_EQ(c.source, "eval.yaml");
+  EXPECT_EQ(c.robot, kEvaluationDir / "../robots/b21r.yaml");
+  EXPECT_EQ(c.models, kEvaluationDir / "../models");
+  ASSERT_TRUE(c.capabilityMap.has_value());
+  EXPECT_EQ(c.runner, EvaluationRunner::Analytic);
+  EXPECT_FALSE(c.graspGiven);
+  ASSERT_TRUE(c.placement.has_value());
+  const PlacementConfig& p = *c.placement;
+  EXPECT_EQ(p.seed, 5u);
+  EXPECT_EQ(p.trials, 4);
+  EXPECT_EQ(p.object, "cup");
+  EXPECT_EQ(p.arm, Arm::Right);
+  EXPECT_DOUBLE_EQ(p.objectDx.min, 0.1);
+  EXPECT_DOUBLE_EQ(p.objectDx.max, 0.3);
+  EXPECT_DOUBLE_EQ(p.objectDpsi.min, -1.5708);
+  EXPECT_DOUBLE_EQ(p.objectDpsi.max, -1.5708);
+  ASSERT_EQ(p.levels.size(), 3u);
+  EXPECT_EQ(p.levels[0].sweep, SweepKind::Object);
+  EXPECT_DOUBLE_EQ(p.levels[1].sigmaObj, 0.1);
+  EXPECT_DOUBLE_EQ(p.levels[1].sigmaRob, 0.05);
+  EXPECT_EQ(p.levels[2].sweep, SweepKind::Both);
+  EXPECT_DOUBLE_EQ(p.levels[2].sigmaObj, 0.2);
+  EXPECT_DOUBLE_EQ(p.levels[2].sigmaRob, 0.2);
+  EXPECT_EQ(p.strategies.size(), 4u);  // all four by default
+  EXPECT_DOUBLE_EQ(p.fixed.sumDx, 0.68);
+  EXPECT_DOUBLE_EQ(p.fixed.dy, -0.09);
+}
+
+TEST(EvaluationConfig, TheShippedConfigsParseAndPrepare) {
+  for (const char* name : {"smoke.yaml", "placement.yaml"}) {
+    const EvaluationConfig c = loadEvaluationConfig(kEvaluationDir / name);
+    ASSERT_TRUE(c.placement.has_value()) << name;
+    EXPECT_EQ(c.runner, EvaluationRunner::Mujoco) << name;
+    const EvaluationSetup s = prepareEvaluation(c);
+    EXPECT_EQ(s.config.placement->grasp, "side");
+    EXPECT_DOUBLE_EQ(s.config.placement->robotRadius, 0.25);
+    EXPECT_NE(s.resources().model, nullptr);
+    EXPECT_NE(s.resources().map, nullptr);
+    EXPECT_TRUE(static_cast<bool>(s.runnerFactory));
+    EXPECT_TRUE(validatePlacementConfig(*s.config.placement).empty()) << name;
+  }
+  const EvaluationConfig full = loadEvaluationConfig(kEvaluationDir / "placement.yaml");
+  EXPECT_EQ(full.placement->levels.size(), 18u);  // three sweeps of six levels (Fig. 4.30)
+  EXPECT_GE(full.placement->trials, 100);
+}
+
+TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"trials: 4", "trials: 0", "eval.yaml: placement.trials: must be an integer in [1, 1000000], got '0'"},
+      {"trials: 4", "trials: 4\n  colour: red", "eval.yaml: placement.colour: unknown field"},
+      {"arm: right", "arm: middle", "eval.yaml: arm: expected right or left, got 'middle'"},
+      {"sigma_rob: 0.05", "sigma_rob: -0.05", "eval.yaml: placement.sweeps.object.sigma_rob: must be >= 0, got '-0.05'"},
+      {"[0.0, 0.1]", "[0.0, .nan]", "eval.yaml: placement.sweeps.object.sigma_obj[1]: expected a finite number"},
+      {"dx: [0.1, 0.3]", "dx: [0.3, 0.1]", "eval.yaml: placement.object.dx: min 0.3 must be <= max 0.1"},
+      {"dx: [0.1, 0.3]", "dx: [0.1, 0.3, 0.5]", "eval.yaml: placement.object.dx: expected [min, max]"},
+      {"runner: analytic", "runner: gazebo", "eval.yaml: runner: unknown runner 'gazebo'"},
+      {"seed: 5", "seed: -5", "eval.yaml: seed: expected a non-negative 64-bit integer, got '-5'"},
+      {"version: 1", "version: 2", "eval.yaml: version: unsupported version '2'"},
+      {"  sweeps:", "  strategies: [ARPLACE, SMART]\n  sweeps:", "eval.yaml: placement.strategies[1]: unknown strategy 'SMART'"},
+      {"  sweeps:", "  strategies: [FIXED, FIXED]\n  sweeps:", "eval.yaml: placement.strategies[1]: strategy FIXED listed twice"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = errorOf(replaced(kGood, c.from, c.to));
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
+  }
+  EXPECT_NE(errorOf(replaced(kGood, "seed: 5\n", "")).find("eval.yaml: seed: missing field"), std::string::npos);
+  const std::string noSweeps = replaced(replaced(kGood, "    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}\n", ""),
+                                        "    both: {sigma: 0.2}\n", "");
+  EXPECT_NE(errorOf(noSweeps).find("placement.sweeps"), std::string::npos) << errorOf(noSweeps);
+  EXPECT_NE(errorOf(kGood + "utility: {}\n").find("eval.yaml: utility: this study is not implemented yet"), std::string::npos);
+  EXPECT_NE(errorOf("[1, 2").find("eval.yaml: not valid YAML"), std::string::npos);
+  EXPECT_NE(errorOf("").find("eval.yaml: empty configuration"), std::string::npos);
+  EXPECT_THROW(loadEvaluationConfig(kEvaluationDir / "does_not_exist.yaml"), InvalidInput);
+}
+
+TEST(EvaluationConfig, PrepareChecksThatThePiecesFit) {
+  auto prepareError = [](const std::string& yaml) -> std::string {
+    try {
+      prepareEvaluation(parse(yaml));
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(prepareError(kGood), "");
+  EXPECT_NE(prepareError(replaced(kGood, "object: cup", "object: teapot")).find("eval.yaml: object: type 'teapot' unknown"),
+            std::string::npos);
+  EXPECT_NE(prepareError(replaced(kGood, "arm: right", "grasp: top\narm: right")).find("eval.yaml: grasp: 'top' is not a grasp"),
+            std::string::npos);
+  EXPECT_NE(prepareError(replaced(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""))
+                .find("eval.yaml: capability_map: missing field"),
+            std::string::npos);
+  EXPECT_NE(prepareError(replaced(kGood, "b21r_right.capmap", "b21r_left.capmap")).find("eval.yaml: capability_map: the map"),
+            std::string::npos);
+  // Without the capability-map strategies no map is needed.
+  EXPECT_EQ(prepareError(replaced(replaced(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""), "  sweeps:",
+                                  "  strategies: [ARPLACE, FIXED]\n  sweeps:")),
+            "");
+  const std::string nearTable = replaced(kGood, "  sweeps:", "  candidates: {dx_min: -0.1}\n  sweeps:");
+  EXPECT_NE(prepareError(nearTable).find("eval.yaml: placement.candidates.dx_min: must be <= -(robot radius"), std::string::npos)
+      << prepareError(nearTable);
+  EXPECT_NE(prepareError(replaced(kGood, "../models", "../no_models")).find("no_models"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace arplace

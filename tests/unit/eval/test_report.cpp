@@ -1,0 +1,121 @@
+// summary.json (DESIGN.md §6), the trials table, the report and the pictures of a small
+// evaluation run with the analytic stand-in runner.
+#include "arplace/eval/config.hpp"
+#include "arplace/eval/report.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace arplace {
+namespace {
+
+const std::filesystem::path kSource = ARPLACE_SOURCE_DIR;
+
+const std::string kConfig = R"(version: 1
+seed: 11
+robot: ../robots/b21r.yaml
+models: ../models
+capability_map: ../maps/b21r_right.capmap
+object: cup
+arm: right
+runner: analytic
+placement:
+  trials: 5
+  sweeps:
+    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}
+    robot: {sigma_rob: [0.1], sigma_obj: 0.05}
+  arplace: {samples: 20}
+)";
+
+struct Run {
+  EvaluationSetup setup;
+  PlacementResults results;
+};
+
+const Run& run() {
+  static const Run r = [] {
+    Run out;
+    out.setup = prepareEvaluation(parseEvaluationConfig(kConfig, "small.yaml", kSource / "evaluation"));
+    out.results = runPlacementEvaluation(*out.setup.config.placement, out.setup.resources(), out.setup.runnerFactory);
+    return out;
+  }();
+  return r;
+}
+
+TEST(SummaryJson, HasTheFieldsOfTheDesign) {
+  const nlohmann::json j = nlohmann::json::parse(placementSummaryJson(run().setup, run().results));
+  EXPECT_EQ(j.at("format"), "arplace-evaluation");
+  EXPECT_EQ(j.at("version"), 1);
+  EXPECT_EQ(j.at("config"), "small.yaml");
+  EXPECT_EQ(j.at("seed"), 11);
+  EXPECT_EQ(j.at("runner"), "analytic");
+  EXPECT_EQ(j.at("grasp"), "side");
+  EXPECT_EQ(j.at("trials_per_level"), 5);
+  EXPECT_TRUE(j.at("synthetic_models").get<bool>());  // the shipped models are synthetic stand-ins
+  EXPECT_TRUE(j.at("utility").is_array());
+  EXPECT_TRUE(j.at("two_objects").is_array());
+  const nlohmann::json& rows = j.at("placement");
+  ASSERT_EQ(rows.size(), 3u * 4u);
+  const char* strategies[] = {"ARPLACE", "FIXED", "INVERSE_REACHABILITY", "NEAREST_REACHABLE"};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const nlohmann::json& r = rows[i];
+    EXPECT_EQ(r.at("strategy"), strategies[i % 4]);
+    EXPECT_EQ(r.at("sweep"), i < 8 ? "object" : "robot");
+    EXPECT_EQ(r.at("trials"), 5);
+    const long k = r.at("successes").get<long>();
+    EXPECT_GE(k, 0);
+    EXPECT_LE(k, 5);
+    EXPECT_DOUBLE_EQ(r.at("success_ratio").get<double>(), static_cast<double>(k) / 5.0);
+    ASSERT_EQ(r.at("ci95").size(), 2u);
+    EXPECT_LE(r.at("ci95")[0].get<double>(), r.at("success_ratio").get<double>());
+    EXPECT_GE(r.at("ci95")[1].get<double>(), r.at("success_ratio").get<double>());
+    if (i % 4 == 0) {
+      EXPECT_TRUE(r.at("p_value_vs_arplace").is_null());
+      EXPECT_TRUE(r.at("chi2").is_null());
+    } else {
+      const double p = r.at("p_value_vs_arplace").get<double>();
+      EXPECT_GE(p, 0.0);
+      EXPECT_LE(p, 1.0);
+      EXPECT_TRUE(r.at("predicted_p").is_null());
+    }
+    long failures = 0;
+    for (const auto& [reason, n] : r.at("reasons").items()) failures += n.get<long>();
+    EXPECT_EQ(failures + k, 5);
+  }
+  EXPECT_DOUBLE_EQ(rows[0].at("sigma_obj").get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(rows[4].at("sigma_obj").get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(rows[8].at("sigma_rob").get<double>(), 0.1);
+}
+
+TEST(EvaluationOutputs, WritesSummaryReportTrialsAndOneChartPerSweep) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("arplace_eval_outputs_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const EvaluationFiles files = writeEvaluationOutputs(dir / "nested", run().setup, run().results);
+  EXPECT_TRUE(std::filesystem::exists(files.summary));
+  EXPECT_TRUE(std::filesystem::exists(files.report));
+  EXPECT_TRUE(std::filesystem::exists(files.trials));
+  ASSERT_EQ(files.pictures.size(), 2u);
+  EXPECT_EQ(files.pictures[0].filename(), "placement_object.png");
+  EXPECT_EQ(files.pictures[1].filename(), "placement_robot.png");
+  for (const auto& p : files.pictures) EXPECT_GT(std::filesystem::file_size(p), 1000u);
+  std::ifstream csv(files.trials);
+  std::string line;
+  long lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 1 + 3 * 5 * 4);
+  std::stringstream md;
+  md << std::ifstream(files.report).rdbuf();
+  EXPECT_NE(md.str().find("SYNTHETIC"), std::string::npos);
+  EXPECT_NE(md.str().find("placement_object.png"), std::string::npos);
+  EXPECT_NE(md.str().find("Fig. 4.30"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace arplace
