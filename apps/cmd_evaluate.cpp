@@ -30,6 +30,12 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
+std::string pValueText(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 1e-3 ? "%.2e" : "%.4f", p);
+  return buf;
+}
+
 int runEvaluate(const EvaluateArgs& args) {
   if (args.jobs < 1 || args.jobs > 1024) throw InvalidInput("--jobs", "", "must be in [1, 1024], got " + std::to_string(args.jobs));
   if (args.trials < 0 || args.trials > 1000000)
@@ -81,7 +87,7 @@ int runEvaluate(const EvaluateArgs& args) {
       std::snprintf(ci, sizeof ci, "%.2f-%.2f", c.interval.low, c.interval.high);
       std::printf("%-6s %-9.3f %-9.3f %-22s %3ld/%-4ld %9s %s\n", std::string(toString(c.sweepLevel.sweep)).c_str(),
                   c.sweepLevel.sigmaObj, c.sweepLevel.sigmaRob, std::string(toString(c.strategy)).c_str(), c.successes,
-                  c.trials, ci, c.vsArplace ? std::to_string(c.vsArplace->pValue).c_str() : "-");
+                  c.trials, ci, c.vsArplace ? pValueText(c.vsArplace->pValue).c_str() : "-");
     }
     std::printf("report: %s\nsummary: %s\n", files.report.string().c_str(), files.summary.string().c_str());
   }

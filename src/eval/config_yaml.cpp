@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <initializer_list>
 #include <limits>
@@ -439,7 +440,20 @@ EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
   p.tableHeight = config.mujoco.tableHeight;
   for (const auto& [grasp, arms] : setup.catalog.models)
     if (grasp == p.grasp)
-      for (const auto& [side, model] : arms) setup.modelNotes[grasp + "_" + std::string(toString(side))] = model.note;
+      for (const auto& [side, model] : arms) {
+        std::string about = model.note;
+        if (about.empty()) {
+          about = "learned from " + std::to_string(model.training.experiments) + " experiments (" +
+                  std::to_string(model.training.executed) + " executed, " + std::to_string(model.training.poses) +
+                  " object poses)";
+          if (model.training.holdoutAccuracy) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, ", hold-out accuracy %.3f", *model.training.holdoutAccuracy);
+            about += buf;
+          }
+        }
+        setup.modelNotes[grasp + "_" + std::string(toString(side))] = about;
+      }
   const bool needsMap = std::any_of(p.strategies.begin(), p.strategies.end(), [](PlacementStrategy s) {
     return s == PlacementStrategy::InverseReachability || s == PlacementStrategy::NearestReachable;
   });

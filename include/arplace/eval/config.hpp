@@ -55,7 +55,8 @@ struct EvaluationSetup {
   ModelCatalog catalog;
   std::optional<CapabilityMap> map;
   EpisodeRunnerFactory runnerFactory;
-  /// Per model file used: its `note` (e.g. "SYNTHETIC, not learned: ..."), "" when it has none.
+  /// Per model of the config's grasp ("side_right"): its `note` (e.g. "SYNTHETIC, not learned: ..."),
+  /// or for a model without a note its training counts and hold-out accuracy.
   std::map<std::string, std::string> modelNotes;
   /// The strategies' resources; they point into this setup (do not move it while they are used).
   PlacementResources resources() const;

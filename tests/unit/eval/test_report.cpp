@@ -56,7 +56,11 @@ TEST(SummaryJson, HasTheFieldsOfTheDesign) {
   EXPECT_EQ(j.at("runner"), "analytic");
   EXPECT_EQ(j.at("grasp"), "side");
   EXPECT_EQ(j.at("trials_per_level"), 5);
-  EXPECT_TRUE(j.at("synthetic_models").get<bool>());  // the shipped models are synthetic stand-ins
+  // Synthetic stand-in models say so in their note (the flag follows the shipped models).
+  const std::string note = run().setup.modelNotes.at("side_right");
+  EXPECT_FALSE(note.empty());
+  EXPECT_EQ(j.at("synthetic_models").get<bool>(), note.find("SYNTHETIC") != std::string::npos);
+  EXPECT_EQ(j.at("model_notes").at("side_right"), note);
   EXPECT_TRUE(j.at("utility").is_array());
   EXPECT_TRUE(j.at("two_objects").is_array());
   const nlohmann::json& rows = j.at("placement");
@@ -111,7 +115,9 @@ TEST(EvaluationOutputs, WritesSummaryReportTrialsAndOneChartPerSweep) {
   EXPECT_EQ(lines, 1 + 3 * 5 * 4);
   std::stringstream md;
   md << std::ifstream(files.report).rdbuf();
-  EXPECT_NE(md.str().find("SYNTHETIC"), std::string::npos);
+  const bool synthetic = run().setup.modelNotes.at("side_right").find("SYNTHETIC") != std::string::npos;
+  EXPECT_EQ(md.str().find("are SYNTHETIC stand-ins") != std::string::npos, synthetic);
+  EXPECT_NE(md.str().find(run().setup.modelNotes.at("side_right")), std::string::npos);
   EXPECT_NE(md.str().find("placement_object.png"), std::string::npos);
   EXPECT_NE(md.str().find("Fig. 4.30"), std::string::npos);
   std::filesystem::remove_all(dir);
