@@ -38,7 +38,7 @@
 /// Selectors. `best`: the feasible plan of highest utility (ties go to the earlier letter).
 /// `byThreshold` (transformational planning, 5.6.3.3): E when p12 at E's place is at least
 /// TaskWeights::twoObjectThreshold (default 0.85), else the best of the one-object-at-a-time plans
-/// A-D by utility.
+/// A-D by utility (E after all when none of A-D is feasible).
 ///
 /// Travel-time reuse. Legs ending at the put-down pose are read from one Dijkstra run backwards
 /// from the put-down pose (forward and backward speeds and left and right turns swapped): on the
@@ -200,8 +200,8 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
 double planUtility(double pFirst, double pSecond, double seconds, double joules, const TaskWeights& task,
                    const EnergyModel& energy = {});
 
-/// The selector of 5.6.3.3 alone on evaluated plans: E when its p12 >= threshold, else the best of
-/// A-D; nullopt when the chosen family has no feasible plan.
+/// The selector of 5.6.3.3 alone on evaluated plans: E when it is feasible and its p12 >= threshold,
+/// else the best feasible of A-D, else E when feasible; nullopt when no plan is feasible.
 std::optional<PlanKind> selectByThreshold(const std::array<PlanEvaluation, kPlanCount>& plans, double twoObjectP,
                                           double threshold);
 

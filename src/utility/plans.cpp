@@ -1,0 +1,485 @@
+#include "arplace/utility/plans.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/place/obstacles.hpp"
+#include "arplace/utility/passability.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace arplace {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// The pipeline's refinement order: x (1 - p_O), then x p_R.
+void refine(Grid& g, const Grid* occupancy, const Grid* repeller) {
+  if (occupancy != nullptr) applyObstacles(g, *occupancy);
+  if (repeller != nullptr) multiplyInto(g, *repeller);
+}
+
+// NaN yaw and no arm where the final p is 0 (the cell offers no grasp).
+void clearEmpty(GraspPlaceGrid& g) {
+  const std::span<const float> p = g.probability.data();
+  std::span<float> yaw = g.requiredYaw.data();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p[i] > 0.0f)) {
+      yaw[i] = kNaN;
+      g.arm[i] = -1;
+    }
+  }
+}
+
+bool sameDirection(double a, double b) { return std::abs(normalizeAngle(a - b)) < 1e-6; }
+
+const ArmDirectionGrid* findArmGrid(const ObjectArplace& a, Arm arm, double yaw) {
+  for (const ArmDirectionGrid& g : a.armGrids)
+    if (g.arm == arm && sameDirection(g.yaw, yaw)) return &g;
+  return nullptr;
+}
+
+// The same lattice with forward/backward and left/right swapped: a path reversed in time.
+MotionModel reversed(const MotionModel& m) {
+  MotionModel r;
+  r.forwardSpeed = m.backwardSpeed;
+  r.backwardSpeed = m.forwardSpeed;
+  r.turnLeftSpeed = m.turnRightSpeed;
+  r.turnRightSpeed = m.turnLeftSpeed;
+  return r;
+}
+
+void checkTask(const TaskWeights& t) {
+  const auto check = [](double v, const char* field) {
+    if (!std::isfinite(v) || v < 0.0)
+      throw InvalidInput("plans", field, "must be finite and >= 0, got " + std::to_string(v));
+  };
+  check(t.wSuccess, "task.w_success");
+  check(t.wTime, "task.w_time");
+  check(t.wEnergy, "task.w_energy");
+  check(t.manipulationSeconds, "task.manipulation_s");
+  if (!std::isfinite(t.twoObjectThreshold) || t.twoObjectThreshold < 0.0 || t.twoObjectThreshold > 1.0)
+    throw InvalidInput("plans", "task.two_object_threshold",
+                       "must be in [0, 1], got " + std::to_string(t.twoObjectThreshold));
+}
+
+struct Evaluator {
+  Evaluator(const PlanWorld& w, TravelTimePlanner& p) : world(w), planner(p) {}
+
+  const PlanWorld& world;
+  TravelTimePlanner& planner;
+  int runs = 0;
+  const TravelTimeField* fromRobot = nullptr;
+  TravelTimeField fromPutDown;
+  TravelTimeField toPutDown;  // reversed model, started at the put-down pose
+  bool putDownBlocked = false;
+  Index2 putDownCell = Index2(-1, -1);
+
+  TravelTimeField run(const Pose2& start, const MotionModel& model) {
+    TravelTimeField f;
+    planner.compute(world.blocked, start, model, f);
+    ++runs;
+    return f;
+  }
+
+  // The utility-best cell of `g` seen from the start of `field` (eq. 6.1 with the task weights).
+  PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, const TravelTimeField& field) const {
+    const TravelCostGrids costs = field.costGrids(requiredYaw);
+    const Grid joules = energyGrid(costs, world.energy);
+    const Grid utility = utilityGrid(probability, costs.seconds, &joules, world.task, world.energy);
+    return bestByUtility(utility, probability, costs.seconds, &joules, &requiredYaw);
+  }
+
+  // The leg from a grasp place to the put-down pose.
+  TravelCost legToPutDown(int ix, int iy, double yaw) {
+    const bool originBlocked = world.blocked.at(ix, iy) > 0.5f;
+    if (!putDownBlocked && !originBlocked) return toPutDown.costTo(ix, iy, yaw);
+    // The reversal is exact only between passable cells: run forwards from the place.
+    const Vector2 c = world.blocked.geometry().cellCentre(ix, iy);
+    const TravelTimeField f = run(Pose2{c.x(), c.y(), yaw}, world.motion);
+    return f.costTo(world.putDown.translation(), world.putDown.yaw);
+  }
+
+  double legJoules(const PlanStep& s) const {
+    return world.energy.joulesPerMetre * s.driveMetres + world.energy.joulesPerRadian * s.driveRadians;
+  }
+
+  PlanStep graspStep(const PlaceChoice& c, const TravelTimeField& from, int object, Arm arm) const {
+    PlanStep s;
+    s.kind = PlanStepKind::Grasp;
+    s.objects = {object};
+    s.arms = {arm};
+    s.p = {c.p};
+    s.place = Pose2{c.x, c.y, c.yaw};
+    s.ix = c.ix;
+    s.iy = c.iy;
+    s.utility = c.utility;
+    const TravelCost cost = from.costTo(c.ix, c.iy, c.yaw);
+    s.driveSeconds = cost.seconds;
+    s.driveMetres = cost.metres;
+    s.driveRadians = cost.radians;
+    s.manipulationSeconds = world.task.manipulationSeconds;
+    return s;
+  }
+
+  PlanStep putStep(const PlanStep& from, std::vector<int> objects) {
+    PlanStep s;
+    s.kind = objects.size() == 2 ? PlanStepKind::PutBoth : PlanStepKind::Put;
+    s.objects = std::move(objects);
+    s.place = world.putDown;
+    s.utility = std::numeric_limits<double>::quiet_NaN();
+    const TravelCost cost = legToPutDown(from.ix, from.iy, from.place.yaw);
+    s.driveSeconds = cost.seconds;
+    s.driveMetres = cost.metres;
+    s.driveRadians = cost.radians;
+    s.manipulationSeconds = world.task.manipulationSeconds;
+    return s;
+  }
+
+  // Sums the steps into the plan's figures (the plan's p and arm are set by the caller).
+  void finish(PlanEvaluation& e) const {
+    e.driveSeconds = 0.0;
+    e.manipulationSeconds = 0.0;
+    double joules = 0.0;
+    for (const PlanStep& s : e.steps) {
+      e.driveSeconds += s.driveSeconds;
+      e.manipulationSeconds += s.manipulationSeconds;
+      joules += legJoules(s) + world.energy.graspJoules * static_cast<double>(s.objects.size());
+    }
+    e.seconds = e.driveSeconds + e.manipulationSeconds;
+    e.joules = joules;
+    if (!(e.driveSeconds < kInf)) {
+      e.feasible = false;
+      e.note = "a leg of the plan cannot be driven (travel time infinite)";
+      e.utility = -kInf;
+      return;
+    }
+    e.feasible = true;
+    e.utility = planUtility(e.p[0], e.p[1], e.seconds, e.joules, world.task, world.energy);
+  }
+
+  static Arm armAt(const GraspPlaceGrid& g, const PlaceChoice& c) {
+    const std::int8_t a = g.arm[g.probability.geometry().linearIndex(c.ix, c.iy)];
+    return a == 1 ? Arm::Left : Arm::Right;
+  }
+
+  static PlanEvaluation infeasible(PlanKind kind, std::string note) {
+    PlanEvaluation e;
+    e.kind = kind;
+    e.note = std::move(note);
+    return e;
+  }
+
+  // A or B: `a` first (index ia), put it, then `b`, put it.
+  PlanEvaluation oneAtATime(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib) {
+    const PlaceChoice c1 = choose(a.anyArm.probability, a.anyArm.requiredYaw, *fromRobot);
+    if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name);
+    const PlaceChoice c2 = choose(b.anyArm.probability, b.anyArm.requiredYaw, fromPutDown);
+    if (!c2.found) return infeasible(kind, "no place to grasp " + b.name + " reachable from the put-down pose");
+    PlanEvaluation e;
+    e.kind = kind;
+    e.steps.push_back(graspStep(c1, *fromRobot, ia, armAt(a.anyArm, c1)));
+    e.steps.push_back(putStep(e.steps.back(), {ia}));
+    e.steps.push_back(graspStep(c2, fromPutDown, ib, armAt(b.anyArm, c2)));
+    e.steps.push_back(putStep(e.steps.back(), {ib}));
+    e.p[static_cast<std::size_t>(ia)] = c1.p;
+    e.p[static_cast<std::size_t>(ib)] = c2.p;
+    e.arm[static_cast<std::size_t>(ia)] = e.steps[0].arms[0];
+    e.arm[static_cast<std::size_t>(ib)] = e.steps[2].arms[0];
+    finish(e);
+    return e;
+  }
+
+  // C or D with the first grasp by `firstArm`.
+  PlanEvaluation oneAfterOther(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib, Arm firstArm) {
+    const Arm secondArm = firstArm == Arm::Right ? Arm::Left : Arm::Right;
+    const GraspPlaceGrid& ga = a.byArm(firstArm);
+    const GraspPlaceGrid& gb = b.byArm(secondArm);
+    const std::string arms = std::string(toString(firstArm)) + " arm for " + a.name + ", " +
+                             std::string(toString(secondArm)) + " arm for " + b.name;
+    const PlaceChoice c1 = choose(ga.probability, ga.requiredYaw, *fromRobot);
+    if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name + " (" + arms + ")");
+    const TravelTimeField from1 = run(Pose2{c1.x, c1.y, c1.yaw}, world.motion);
+    const PlaceChoice c2 = choose(gb.probability, gb.requiredYaw, from1);
+    if (!c2.found) return infeasible(kind, "no reachable place to grasp " + b.name + " after " + a.name + " (" + arms + ")");
+    PlanEvaluation e;
+    e.kind = kind;
+    e.steps.push_back(graspStep(c1, *fromRobot, ia, firstArm));
+    e.steps.push_back(graspStep(c2, from1, ib, secondArm));
+    e.steps.push_back(putStep(e.steps.back(), ia < ib ? std::vector<int>{ia, ib} : std::vector<int>{ib, ia}));
+    e.p[static_cast<std::size_t>(ia)] = c1.p;
+    e.p[static_cast<std::size_t>(ib)] = c2.p;
+    e.arm[static_cast<std::size_t>(ia)] = firstArm;
+    e.arm[static_cast<std::size_t>(ib)] = secondArm;
+    finish(e);
+    return e;
+  }
+
+  // C or D: the better of the two arm assignments (ties: first grasp with the right arm).
+  PlanEvaluation oneAfterOtherBest(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib) {
+    bool haveRight = false, haveLeft = false;
+    for (const Arm arm : world.task.arms) (arm == Arm::Right ? haveRight : haveLeft) = true;
+    if (!haveRight || !haveLeft) return infeasible(kind, "needs both arms in the task");
+    PlanEvaluation r = oneAfterOther(kind, a, ia, b, ib, Arm::Right);
+    PlanEvaluation l = oneAfterOther(kind, a, ia, b, ib, Arm::Left);
+    if (!r.feasible && !l.feasible) {
+      r.note += "; " + l.note;
+      return r;
+    }
+    if (!l.feasible) return r;
+    if (!r.feasible) return l;
+    return l.utility > r.utility ? l : r;
+  }
+
+  PlanEvaluation both(const BothPlaceGrid& g, double& p12) {
+    p12 = 0.0;
+    const PlaceChoice c = choose(g.probability, g.requiredYaw, *fromRobot);
+    if (!c.found) return infeasible(PlanKind::E, "no reachable place to grasp both objects at once");
+    const std::size_t i = g.probability.geometry().linearIndex(c.ix, c.iy);
+    p12 = c.p;
+    PlanStep s = graspStep(c, *fromRobot, 0, Arm::Right);
+    s.kind = PlanStepKind::GraspBoth;
+    s.objects = {0, 1};
+    s.arms = g.scheme[i] == GraspScheme::LR ? std::vector<Arm>{Arm::Left, Arm::Right}
+                                             : std::vector<Arm>{Arm::Right, Arm::Left};
+    s.p = {g.pFirst.data()[i], g.pSecond.data()[i]};
+    PlanEvaluation e;
+    e.kind = PlanKind::E;
+    e.steps.push_back(s);
+    e.steps.push_back(putStep(e.steps.back(), {0, 1}));
+    e.p = {s.p[0], s.p[1]};
+    e.arm = {s.arms[0], s.arms[1]};
+    finish(e);
+    return e;
+  }
+};
+
+void requireGeometry(const Grid& g, const GridGeometry& geometry, const char* what) {
+  ARPLACE_REQUIRE(g.geometry() == geometry, what);
+}
+
+void requirePlanObject(const PlanObject& o, const GridGeometry& geometry) {
+  const auto check = [&](const GraspPlaceGrid& g) {
+    requireGeometry(g.probability, geometry, "plan object grids must match the world grid");
+    requireGeometry(g.requiredYaw, geometry, "plan object yaw grids must match the world grid");
+    ARPLACE_REQUIRE(g.arm.size() == geometry.cellCount(), "plan object arms must have one entry per cell");
+  };
+  check(o.anyArm);
+  check(o.arms[0]);
+  check(o.arms[1]);
+}
+
+GraspPlaceGrid emptyGraspGrid(const GridGeometry& g) {
+  GraspPlaceGrid out;
+  out.probability = Grid(g, 0.0f);
+  out.requiredYaw = Grid(g, kNaN);
+  out.arm.assign(g.cellCount(), -1);
+  return out;
+}
+
+}  // namespace
+
+std::string_view toString(PlanKind kind) {
+  switch (kind) {
+    case PlanKind::A: return "A";
+    case PlanKind::B: return "B";
+    case PlanKind::C: return "C";
+    case PlanKind::D: return "D";
+    case PlanKind::E: return "E";
+  }
+  return "?";
+}
+
+std::string describePlan(PlanKind kind, const std::string& first, const std::string& second) {
+  switch (kind) {
+    case PlanKind::A: return "grasp " + first + " | put " + first + " | grasp " + second + " | put " + second;
+    case PlanKind::B: return "grasp " + second + " | put " + second + " | grasp " + first + " | put " + first;
+    case PlanKind::C: return "grasp " + first + " | grasp " + second + " with the other arm | put both";
+    case PlanKind::D: return "grasp " + second + " | grasp " + first + " with the other arm | put both";
+    case PlanKind::E: return "grasp " + first + " and " + second + " from one place | put both";
+  }
+  return "?";
+}
+
+std::string_view toString(PlanStepKind kind) {
+  switch (kind) {
+    case PlanStepKind::Grasp: return "grasp";
+    case PlanStepKind::GraspBoth: return "grasp_both";
+    case PlanStepKind::Put: return "put";
+    case PlanStepKind::PutBoth: return "put_both";
+  }
+  return "?";
+}
+
+PlanObject makePlanObject(const std::string& name, const ObjectArplace& arplace, const Grid* occupancy,
+                          const Grid* repeller) {
+  const GridGeometry& geo = arplace.probability.geometry();
+  ARPLACE_REQUIRE(!arplace.armGrids.empty() || arplace.sources.empty(),
+                  "the ARPlace lacks its arm grids (QueryOptions::keepArmGrids)");
+  if (occupancy != nullptr) requireGeometry(*occupancy, geo, "occupancy grid must match the ARPlace's cells");
+  if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the ARPlace's cells");
+  PlanObject o;
+  o.name = name;
+  // Any arm: the object's own ARPlace and the source of each cell.
+  o.anyArm.probability = arplace.probability;
+  refine(o.anyArm.probability, occupancy, repeller);
+  o.anyArm.requiredYaw = requiredYawGrid(arplace);
+  o.anyArm.arm.assign(geo.cellCount(), -1);
+  for (std::size_t i = 0; i < arplace.label.size(); ++i)
+    if (arplace.label[i] >= 0)
+      o.anyArm.arm[i] = static_cast<std::int8_t>(arplace.sources[static_cast<std::size_t>(arplace.label[i])].arm);
+  clearEmpty(o.anyArm);
+  // One arm: the max over its facing directions (the first direction on ties).
+  for (const Arm arm : {Arm::Right, Arm::Left}) {
+    GraspPlaceGrid g = emptyGraspGrid(geo);
+    std::span<float> p = g.probability.data();
+    std::span<float> yaw = g.requiredYaw.data();
+    for (const ArmDirectionGrid& d : arplace.armGrids) {
+      if (d.arm != arm) continue;
+      requireGeometry(d.probability, geo, "arm grids must match the ARPlace's cells");
+      const std::span<const float> q = d.probability.data();
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (q[i] > p[i]) {
+          p[i] = q[i];
+          yaw[i] = static_cast<float>(d.yaw);
+          g.arm[i] = static_cast<std::int8_t>(arm);
+        }
+      }
+    }
+    refine(g.probability, occupancy, repeller);
+    clearEmpty(g);
+    o.arms[static_cast<std::size_t>(arm)] = std::move(g);
+  }
+  return o;
+}
+
+BothPlaceGrid makeBothPlaceGrid(const TwoObjectArplace& two, const ObjectArplace& first, const ObjectArplace& second,
+                                const Grid* occupancy, const Grid* repeller) {
+  const GridGeometry& geo = two.probability.geometry();
+  requireGeometry(first.probability, geo, "first ARPlace must match the two-object grid");
+  requireGeometry(second.probability, geo, "second ARPlace must match the two-object grid");
+  ARPLACE_REQUIRE(two.scheme.size() == geo.cellCount() && two.yaw.size() == geo.cellCount(),
+                  "two-object ARPlace must have one scheme and yaw per cell");
+  if (occupancy != nullptr) requireGeometry(*occupancy, geo, "occupancy grid must match the two-object grid");
+  if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the two-object grid");
+  BothPlaceGrid b;
+  b.probability = two.probability;
+  b.requiredYaw = Grid(geo, kNaN);
+  b.pFirst = Grid(geo, 0.0f);
+  b.pSecond = Grid(geo, 0.0f);
+  b.scheme = two.scheme;
+  for (std::size_t i = 0; i < geo.cellCount(); ++i) {
+    const GraspScheme s = two.scheme[i];
+    if (s == GraspScheme::None) continue;
+    b.requiredYaw.data()[i] = static_cast<float>(two.yaw[i]);
+    const Arm arm1 = s == GraspScheme::RL ? Arm::Right : Arm::Left;
+    const Arm arm2 = s == GraspScheme::RL ? Arm::Left : Arm::Right;
+    if (const ArmDirectionGrid* g = findArmGrid(first, arm1, two.yaw[i])) b.pFirst.data()[i] = g->probability.data()[i];
+    if (const ArmDirectionGrid* g = findArmGrid(second, arm2, two.yaw[i])) b.pSecond.data()[i] = g->probability.data()[i];
+  }
+  refine(b.probability, occupancy, repeller);
+  refine(b.pFirst, occupancy, repeller);
+  refine(b.pSecond, occupancy, repeller);
+  for (std::size_t i = 0; i < geo.cellCount(); ++i)
+    if (!(b.probability.data()[i] > 0.0f)) b.requiredYaw.data()[i] = kNaN;
+  return b;
+}
+
+PlanWorld makePlanWorld(const Scene& scene, const GridGeometry& geometry, double robotRadius,
+                        const MotionModel& motion, const EnergyModel& energy) {
+  if (!scene.putDown)
+    throw InvalidInput("scene", "put_down", "plans need a put-down pose (put_down: [x, y, yaw]), the scene has none");
+  PlanWorld w;
+  w.blocked = blockedCells(scene, geometry, robotRadius);
+  w.robot = scene.robot.pose;
+  w.putDown = *scene.putDown;
+  w.task = scene.task;
+  w.motion = motion;
+  w.energy = energy;
+  return w;
+}
+
+double planUtility(double pFirst, double pSecond, double seconds, double joules, const TaskWeights& task,
+                   const EnergyModel& energy) {
+  ARPLACE_REQUIRE(std::isfinite(task.wSuccess) && task.wSuccess >= 0.0, "w_success must be finite and >= 0");
+  ARPLACE_REQUIRE(std::isfinite(task.wTime) && task.wTime >= 0.0, "w_time must be finite and >= 0");
+  ARPLACE_REQUIRE(std::isfinite(task.wEnergy) && task.wEnergy >= 0.0, "w_energy must be finite and >= 0");
+  ARPLACE_REQUIRE(task.wEnergy == 0.0 || (std::isfinite(energy.chargeWatts) && energy.chargeWatts > 0.0),
+                  "charge power must be > 0 when w_energy > 0");
+  if (!std::isfinite(seconds)) return -kInf;
+  double u = (pFirst + pSecond) * task.wSuccess;
+  if (task.wTime != 0.0) u -= task.wTime * seconds;
+  if (task.wEnergy != 0.0) {
+    if (!std::isfinite(joules)) return -kInf;
+    u -= task.wEnergy * joules / energy.chargeWatts;
+  }
+  return u;
+}
+
+std::optional<PlanKind> selectByThreshold(const std::array<PlanEvaluation, kPlanCount>& plans, double twoObjectP,
+                                          double threshold) {
+  const PlanEvaluation& e = plans[static_cast<std::size_t>(PlanKind::E)];
+  if (e.feasible && twoObjectP >= threshold) return PlanKind::E;
+  std::optional<PlanKind> best;
+  for (const PlanKind k : {PlanKind::A, PlanKind::B, PlanKind::C, PlanKind::D}) {
+    const PlanEvaluation& p = plans[static_cast<std::size_t>(k)];
+    if (p.feasible && (!best || p.utility > plans[static_cast<std::size_t>(*best)].utility)) best = k;
+  }
+  if (!best && e.feasible) return PlanKind::E;  // no one-at-a-time plan is left
+  return best;
+}
+
+TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
+                             const BothPlaceGrid& both, const TravelTimeField* fromRobot, TravelTimePlanner* planner) {
+  const auto start = std::chrono::steady_clock::now();
+  const GridGeometry& geo = world.blocked.geometry();
+  requirePlanObject(first, geo);
+  requirePlanObject(second, geo);
+  requireGeometry(both.probability, geo, "two-object grid must match the world grid");
+  requireGeometry(both.requiredYaw, geo, "two-object yaw grid must match the world grid");
+  requireGeometry(both.pFirst, geo, "two-object factor grid must match the world grid");
+  requireGeometry(both.pSecond, geo, "two-object factor grid must match the world grid");
+  ARPLACE_REQUIRE(both.scheme.size() == geo.cellCount(), "two-object schemes must have one entry per cell");
+  validateMotionModel(world.motion, "plans");
+  validateEnergyModel(world.energy, "plans");
+  checkTask(world.task);
+  if (!world.putDown.isFinite() || !geo.cellOf(world.putDown.translation()))
+    throw InvalidInput("plans", "put_down",
+                       "the put-down pose (" + std::to_string(world.putDown.x) + ", " + std::to_string(world.putDown.y) +
+                           ") must be finite and inside the grid");
+  if (fromRobot != nullptr) {
+    ARPLACE_REQUIRE(fromRobot->geometry() == geo, "the robot's travel-time field must match the world grid");
+  }
+
+  TravelTimePlanner localPlanner;
+  Evaluator ev(world, planner != nullptr ? *planner : localPlanner);
+  TravelTimeField robotField;
+  if (fromRobot == nullptr) {
+    robotField = ev.run(world.robot, world.motion);
+    fromRobot = &robotField;
+  }
+  ev.fromRobot = fromRobot;
+  ev.fromPutDown = ev.run(world.putDown, world.motion);
+  ev.toPutDown = ev.run(world.putDown, reversed(world.motion));
+  ev.putDownCell = *geo.cellOf(world.putDown.translation());
+  ev.putDownBlocked = world.blocked.at(ev.putDownCell(0), ev.putDownCell(1)) > 0.5f;
+
+  TwoObjectPlans out;
+  out.objects = {first.name, second.name};
+  out.threshold = world.task.twoObjectThreshold;
+  auto& plans = out.plans;
+  plans[0] = ev.oneAtATime(PlanKind::A, first, 0, second, 1);
+  plans[1] = ev.oneAtATime(PlanKind::B, second, 1, first, 0);
+  plans[2] = ev.oneAfterOtherBest(PlanKind::C, first, 0, second, 1);
+  plans[3] = ev.oneAfterOtherBest(PlanKind::D, second, 1, first, 0);
+  plans[4] = ev.both(both, out.twoObjectP);
+  for (const PlanEvaluation& p : plans)
+    if (p.feasible && (!out.best || p.utility > plans[static_cast<std::size_t>(*out.best)].utility)) out.best = p.kind;
+  out.byThreshold = selectByThreshold(plans, out.twoObjectP, out.threshold);
+  out.dijkstraRuns = ev.runs;
+  out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace arplace
