@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <iostream>
 
 namespace arplace::io {
@@ -16,6 +17,61 @@ json sourceJson(const ArplaceSource& s, bool found) {
   return {{"arm", std::string(toString(s.arm))}, {"edge", s.edge}, {"grasp", s.grasp}, {"table", s.table}, {"type", s.type}};
 }
 
+// A number, or null when it is not finite (-inf utility, +inf travel time, NaN yaw).
+json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json choiceJson(const PlaceChoice& c) {
+  if (!c.found)
+    return {{"found", false}, {"x", nullptr}, {"y", nullptr}, {"yaw", nullptr}, {"p", nullptr},
+            {"utility", nullptr}, {"travel_s", nullptr}, {"energy_j", nullptr}};
+  return {{"found", true},          {"x", c.x},          {"y", c.y},
+          {"yaw", number(c.yaw)},   {"p", c.p},          {"utility", number(c.utility)},
+          {"travel_s", number(c.seconds)}, {"energy_j", number(c.joules)}};
+}
+
+json armsJson(const std::vector<Arm>& arms) {
+  json a = json::array();
+  for (const Arm arm : arms) a.push_back(std::string(toString(arm)));
+  return a;
+}
+
+json plansJson(const TwoObjectPlans& plans) {
+  json rows = json::array();
+  for (const PlanEvaluation& e : plans.plans) {
+    json steps = json::array();
+    for (const PlanStep& s : e.steps) {
+      json objects = json::array();
+      for (const int k : s.objects) objects.push_back(plans.objects[static_cast<std::size_t>(k)]);
+      json ps = json::array();
+      for (const double v : s.p) ps.push_back(v);
+      steps.push_back({{"action", std::string(toString(s.kind))},
+                       {"objects", objects},
+                       {"arms", armsJson(s.arms)},
+                       {"p", ps},
+                       {"x", s.place.x},
+                       {"y", s.place.y},
+                       {"yaw", number(s.place.yaw)},
+                       {"utility", number(s.utility)},
+                       {"drive_s", number(s.driveSeconds)},
+                       {"manipulation_s", s.manipulationSeconds}});
+    }
+    const bool f = e.feasible;
+    rows.push_back({{"plan", std::string(toString(e.kind))},
+                    {"description", describePlan(e.kind, plans.objects[0], plans.objects[1])},
+                    {"feasible", f},
+                    {"note", e.note},
+                    {"p", {e.p[0], e.p[1]}},
+                    {"arms", f ? armsJson({e.arm[0], e.arm[1]}) : json(nullptr)},
+                    {"drive_s", number(e.driveSeconds)},
+                    {"manipulation_s", e.manipulationSeconds},
+                    {"seconds", number(e.seconds)},
+                    {"energy_j", number(e.joules)},
+                    {"utility", number(e.utility)},
+                    {"steps", steps}});
+  }
+  return rows;
+}
+
 }  // namespace
 
 std::string queryReportToJson(const QueryReport& r) {
@@ -24,6 +80,9 @@ std::string queryReportToJson(const QueryReport& r) {
   const json source = sourceJson(r.best.source, r.best.found);
   for (const auto& [k, v] : source.items()) best[k] = v;
   best["scheme"] = r.scheme.empty() ? json(nullptr) : json(r.scheme);
+  const bool withTravel = r.best.found && r.byUtility.found;
+  best["travel_s"] = withTravel ? number(r.byUtility.seconds) : json(nullptr);
+  best["energy_j"] = withTravel ? number(r.byUtility.joules) : json(nullptr);
   if (!r.parts.empty()) {
     // Two objects: `arm`, `edge`, `grasp`, ... above are the first object's; both are here.
     json parts = json::array();
@@ -39,6 +98,25 @@ std::string queryReportToJson(const QueryReport& r) {
   json out = {{"object", r.object}, {"best", best}, {"p_max", r.pMax}, {"diagnosis", r.diagnosis}};
   out["objects"] = r.objects.empty() ? json::array({r.object}) : json(r.objects);
   if (!r.utilityNote.empty()) out["utility_note"] = r.utilityNote;
+  out["u_star"] = r.utility ? json(*r.utility) : json(nullptr);
+  out["best_by_utility"] = choiceJson(r.byUtility);
+  out["best_by_probability"] = choiceJson(r.byProbability);
+  out["weights"] = {{"w_success", r.weights.wSuccess},
+                    {"w_time", r.weights.wTime},
+                    {"w_energy", r.weights.wEnergy},
+                    {"manipulation_s", r.weights.manipulationSeconds},
+                    {"two_object_threshold", r.weights.twoObjectThreshold}};
+  if (r.plans) {
+    out["plans"] = plansJson(*r.plans);
+    const auto kind = [](const std::optional<PlanKind>& k) {
+      return k ? json(std::string(toString(*k))) : json(nullptr);
+    };
+    out["plan_choice"] = {{"by_utility", kind(r.plans->best)},
+                          {"by_threshold", kind(r.plans->byThreshold)},
+                          {"two_object_p", r.plans->twoObjectP},
+                          {"threshold", r.plans->threshold},
+                          {"dijkstra_runs", r.plans->dijkstraRuns}};
+  }
   const Diagnosis& d = r.diagnosisDetail;
   out["diagnosis_detail"] = {{"verdict", r.diagnosis},
                              {"p_star", d.pStar},

@@ -460,7 +460,8 @@ SceneObject parseObject(const Reader& r, const YAML::Node& n, const std::string&
 }
 
 void parseTask(const Reader& r, const YAML::Node& n, TaskWeights& task) {
-  const MapView m(r, n, "task", {"arms", "w_success", "w_time", "w_energy"});
+  const MapView m(r, n, "task",
+                  {"arms", "w_success", "w_time", "w_energy", "manipulation_s", "two_object_threshold"});
   if (auto v = m.get("arms")) {
     const std::string p = m.path("arms");
     const auto s = r.sequence(*v, p);
@@ -478,6 +479,13 @@ void parseTask(const Reader& r, const YAML::Node& n, TaskWeights& task) {
   if (auto v = m.get("w_success")) task.wSuccess = r.nonNegative(*v, m.path("w_success"));
   if (auto v = m.get("w_time")) task.wTime = r.nonNegative(*v, m.path("w_time"));
   if (auto v = m.get("w_energy")) task.wEnergy = r.nonNegative(*v, m.path("w_energy"));
+  // Plans for two objects (utility/plans.hpp): seconds per manipulation step, threshold of 5.6.3.3.
+  if (auto v = m.get("manipulation_s")) task.manipulationSeconds = r.nonNegative(*v, m.path("manipulation_s"));
+  if (auto v = m.get("two_object_threshold")) {
+    const double t = r.number(*v, m.path("two_object_threshold"));
+    if (t < 0.0 || t > 1.0) r.fail(m.path("two_object_threshold"), "must be in [0, 1], got " + describe(*v), *v);
+    task.twoObjectThreshold = t;
+  }
 }
 
 Scene parseRoot(const Reader& r, const YAML::Node& root) {
@@ -712,7 +720,9 @@ std::string sceneToYaml(const Scene& scene) {
   for (std::size_t i = 0; i < scene.task.arms.size(); ++i)
     y += (i > 0 ? ", " : "") + std::string(toString(scene.task.arms[i]));
   y += "], w_success: " + formatNumber(scene.task.wSuccess) + ", w_time: " + formatNumber(scene.task.wTime) +
-       ", w_energy: " + formatNumber(scene.task.wEnergy) + "}\n";
+       ", w_energy: " + formatNumber(scene.task.wEnergy) +
+       ", manipulation_s: " + formatNumber(scene.task.manipulationSeconds) +
+       ", two_object_threshold: " + formatNumber(scene.task.twoObjectThreshold) + "}\n";
   y += "models: " + formatString(scene.models) + "\n";
   if (scene.putDown) y += "put_down: " + formatPose(*scene.putDown) + "\n";
   return y;

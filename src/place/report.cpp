@@ -103,6 +103,12 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
     found.push_back(o);
   }
 
+  if (options.plans) {
+    if (objects.size() != 2) throw InvalidInput("query", "plans", "plans need two objects (--objects A,B)");
+    if (!scene.putDown)
+      throw InvalidInput("scene", "put_down", "plans need a put-down pose (put_down: [x, y, yaw]), the scene has none");
+  }
+
   Pipeline p = runPipeline(scene, catalog, found, world, options, options.keepLayers);
   QueryAnswer answer;
   QueryReport& r = answer.report;
@@ -113,9 +119,46 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
   r.timingMs = p.timingMs;
 
   const GridGeometry& geo = p.probability.geometry();
+  r.weights = scene.task;
+
+  // The utility-based ARPlace (eq. 6.1) on the final grid, each cell with the yaw its grasp needs.
+  std::optional<PlaceUtility> pu;
+  std::optional<BothPlaceGrid> both;
+  const bool robotInside = scene.robot.pose.isFinite() && geo.cellOf(scene.robot.pose.translation()).has_value();
+  if (options.utility && robotInside) {
+    const auto start = Clock::now();
+    Grid yaw;
+    if (p.two) {
+      both = makeBothPlaceGrid(*p.two, p.arplaces[0], p.arplaces[1], &p.occupancy, &p.repeller);
+      yaw = both->requiredYaw;
+    } else {
+      yaw = requiredYawGrid(p.arplaces[0]);
+    }
+    const double yawMs = msSince(start);
+    pu = evaluatePlaceUtility(scene, catalog.robotRadius, p.probability, yaw, options.motion, options.energy);
+    r.timingMs["travel_time"] = pu->travelMs;
+    r.timingMs["utility"] = pu->utilityMs + yawMs;
+    r.byUtility = pu->byUtility;
+    r.byProbability = pu->byProbability;
+  }
+
+  // The chosen cell: highest utility, or (without utility) highest probability.
+  std::optional<Index2> chosen;
+  if (pu) {
+    if (pu->byUtility.found) chosen = Index2(pu->byUtility.ix, pu->byUtility.iy);
+  } else {
+    const CellValue m = argmax(p.probability);
+    if (m.valid() && m.value > 0.0f) chosen = Index2(m.ix, m.iy);
+  }
   std::optional<std::size_t> bestCell;
+  // The source of the chosen cell: the best place of a grid that holds that cell alone.
+  Grid only(geo, 0.0f);
+  if (chosen) {
+    bestCell = geo.linearIndex((*chosen)(0), (*chosen)(1));
+    only.data()[*bestCell] = p.probability.data()[*bestCell];
+  }
   if (p.two) {
-    const TwoObjectBest b = bestTwoObjectPlace(p.probability, *p.two, p.arplaces[0], p.arplaces[1]);
+    const TwoObjectBest b = bestTwoObjectPlace(only, *p.two, p.arplaces[0], p.arplaces[1]);
     if (b.found) {
       r.best.found = true;
       r.best.x = b.x;
@@ -138,11 +181,7 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
       r.parts.push_back(part);
     }
   } else {
-    r.best = bestPlace(p.probability, p.arplaces[0]);
-  }
-  if (r.best.found) {
-    const auto cell = geo.cellOf(Vector2(r.best.x, r.best.y));
-    if (cell) bestCell = geo.linearIndex((*cell)(0), (*cell)(1));
+    r.best = bestPlace(only, p.arplaces[0]);
   }
   r.pMax = gridMax(p.probability);
 
@@ -157,10 +196,40 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
     r.repeller.factorAtBest = p.repeller.data()[*bestCell];
   }
 
-  if (scene.task.wTime == 0.0 && scene.task.wEnergy == 0.0) {
-    r.utility = r.best.p * scene.task.wSuccess;
+  if (pu) {
+    if (pu->byUtility.found) {
+      r.utility = pu->byUtility.utility;
+    } else {
+      r.utilityNote = r.pMax <= 0.0
+                          ? "no cell has a grasp success probability above 0"
+                          : "no cell with a grasp success probability above 0 is reachable from the robot's pose";
+    }
+  } else if (scene.task.wTime == 0.0 && scene.task.wEnergy == 0.0) {
+    if (r.best.found) r.utility = r.best.p * scene.task.wSuccess;
+    if (!options.utility) r.utilityNote = "travel time not computed (utility off): best is by probability";
+    else r.utilityNote = "the robot's pose is outside the grid: travel time unknown, best is by probability";
   } else {
-    r.utilityNote = "travel time and energy are not implemented yet (issue 6): best is by probability";
+    r.utilityNote = options.utility
+                        ? "the robot's pose is outside the grid: travel time unknown, best is by probability"
+                        : "travel time not computed (utility off): best is by probability";
+  }
+
+  if (options.plans) {
+    if (!pu)
+      throw InvalidInput("query", "plans",
+                         "plans need the travel time from the robot's pose (utility on, robot inside the grid)");
+    const auto start = Clock::now();
+    PlanWorld w;
+    w.blocked = pu->blocked;
+    w.robot = scene.robot.pose;
+    w.putDown = *scene.putDown;
+    w.task = scene.task;
+    w.motion = options.motion;
+    w.energy = options.energy;
+    const PlanObject first = makePlanObject(objects[0], p.arplaces[0], &p.occupancy, &p.repeller);
+    const PlanObject second = makePlanObject(objects[1], p.arplaces[1], &p.occupancy, &p.repeller);
+    r.plans = evaluatePlans(w, first, second, *both, &pu->field);
+    r.timingMs["plans"] = msSince(start);
   }
 
   if (options.diagnose) {
@@ -204,6 +273,10 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
   answer.probability = std::move(p.probability);
   answer.basic = std::move(p.basic);
   answer.occupancy = std::move(p.occupancy);
+  if (pu) {
+    answer.utility = std::move(pu->utility);
+    answer.travelSeconds = std::move(pu->costs.seconds);
+  }
   return answer;
 }
 

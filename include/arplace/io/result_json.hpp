@@ -17,6 +17,17 @@ namespace arplace::io {
 /// "failures", "factor_at_best"}, "timing_ms": {...}, "grid": {...}, "edges_computed"}.
 /// For two objects `best.arm`, `edge`, ... are those of the first object, `best.scheme` is RL or LR
 /// and `objects` gives each object's grasp; for one object `scheme` is null.
+///
+/// Utility (issue 6, docs/utility.md): `best` also has "travel_s" and "energy_j" (null without
+/// utility); "u_star" (= best.utility); "best_by_utility" and "best_by_probability", each {"found",
+/// "x", "y", "yaw", "p", "utility", "travel_s", "energy_j"}; "weights": {"w_success", "w_time",
+/// "w_energy", "manipulation_s", "two_object_threshold"}. With plans: "plans": [{"plan": "A".."E",
+/// "description", "feasible", "note", "p": [p_obj1, p_obj2], "arms": [arm_obj1, arm_obj2] | null,
+/// "drive_s", "manipulation_s", "seconds", "energy_j", "utility", "steps": [{"action": "grasp" |
+/// "grasp_both" | "put" | "put_both", "objects", "arms", "p", "x", "y", "yaw", "utility", "drive_s",
+/// "manipulation_s"}, ...]}, ...] and "plan_choice": {"by_utility", "by_threshold", "two_object_p",
+/// "threshold", "dijkstra_runs"}. Numbers that are not finite (-inf utility, +inf travel time,
+/// NaN yaw) are null.
 std::string queryReportToJson(const QueryReport& report);
 /// Writes it atomically ("-" writes to stdout).
 void saveQueryReport(const QueryReport& report, const std::filesystem::path& path);

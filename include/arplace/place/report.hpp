@@ -2,7 +2,8 @@
 /// @file report.hpp
 /// The answer to a query as the command line and services report it (DESIGN.md §6 `query --json`),
 /// and the whole query pipeline that produces it (DESIGN.md §1): the ARPlace of one object or the
-/// two-object ARPlace, x (1 - obstacle probability), x repeller, best place, utility, diagnosis.
+/// two-object ARPlace, x (1 - obstacle probability), x repeller, utility (eq. 6.1: travel time,
+/// energy), best place, plans for two objects (7.5.2), diagnosis.
 
 #include "arplace/grid/grid.hpp"
 #include "arplace/place/diagnosis.hpp"
@@ -10,6 +11,9 @@
 #include "arplace/place/query.hpp"
 #include "arplace/place/repeller.hpp"
 #include "arplace/place/two_objects.hpp"
+#include "arplace/utility/plans.hpp"
+#include "arplace/utility/travel_time.hpp"
+#include "arplace/utility/utility.hpp"
 
 #include <map>
 #include <optional>
@@ -45,10 +49,21 @@ struct RepellerReport {
 struct QueryReport {
   std::string object;               ///< the object's name; "A,B" for two objects
   std::vector<std::string> objects; ///< the queried objects (one or two)
-  BestPlace best;                   ///< cell of highest utility (= highest p while w_time = w_energy = 0)
+  /// The cell of highest utility (x_u*, y_u*; eq. 6.3) with its source. With w_time = w_energy = 0
+  /// it is the cell of highest probability (bestByUtility breaks ties by p, then travel time, then
+  /// row-major order, exactly as bestByProbability does) unless that cell is unreachable.
+  BestPlace best;
   double pMax = 0.0;                ///< highest probability on the grid
-  std::optional<double> utility;    ///< of the best cell; empty when it cannot be computed yet
-  std::string utilityNote;          ///< why utility is empty
+  std::optional<double> utility;    ///< u* of the best cell [s]; empty when it cannot be computed
+  std::string utilityNote;          ///< why utility is empty (empty otherwise)
+  /// (x_u*, y_u*): utility, p, travel time [s] and energy [J] of the best cell (found = false when
+  /// no cell with p > 0 is reachable or utility was not computed).
+  PlaceChoice byUtility;
+  /// (x_p*, y_p*): the cell of highest p (reachable or not) with its utility, travel time, energy.
+  PlaceChoice byProbability;
+  TaskWeights weights;              ///< the task weights the utility used
+  /// Plans A-E for two objects (AnswerOptions::plans), utility/plans.hpp.
+  std::optional<TwoObjectPlans> plans;
   std::string diagnosis = "ok";     ///< ok | reperceive_object | relocalize | task_difficult
   Diagnosis diagnosisDetail;        ///< p* with reduced uncertainties
   std::string scheme;               ///< RL / LR for two objects, empty otherwise
@@ -69,6 +84,15 @@ struct AnswerOptions {
   ObstacleOptions obstacleOptions; ///< robotRadius is taken from the catalog
   RepellerOptions repellerOptions;
   DiagnosisOptions diagnosisOptions;
+  /// Compute the utility-based ARPlace (eq. 6.1): travel time from the robot's mean pose with
+  /// `motion`, energy with `energy`. Off (or with the robot's pose outside the grid, when travel
+  /// time is undefined) best is the cell of highest probability and utility = p * w_success is
+  /// reported only while w_time = w_energy = 0.
+  bool utility = true;
+  MotionModel motion;
+  EnergyModel energy;
+  /// Evaluate plans A-E (two objects only; needs the scene's put_down and `utility`).
+  bool plans = false;
 };
 
 /// A query's report and its grids.
@@ -77,6 +101,8 @@ struct QueryAnswer {
   Grid probability;           ///< the final grid (combined with obstacles and repeller)
   Grid basic;                 ///< before obstacles and repeller: p_S, or p12 for two objects
   Grid occupancy;             ///< p_O
+  Grid utility;               ///< eq. 6.1 per cell [s], -inf where p = 0 or unreachable (empty without utility)
+  Grid travelSeconds;         ///< travel time to each cell with the yaw its grasp needs [s] (+inf unreachable)
   std::vector<Layer> layers;  ///< intermediate grids in pipeline order (keepLayers)
 };
 
@@ -84,9 +110,13 @@ struct QueryAnswer {
 /// cells of `world`: per object the ARPlace (query.hpp); for two objects the two-object ARPlace
 /// (two_objects.hpp); times 1 - p_O of the scene's tables and obstacles grown by
 /// catalog.robotRadius (obstacles.hpp); times the repeller of each scene failure (repeller.hpp);
-/// the best cell, utility (w_success * p while w_time = w_energy = 0) and the diagnosis
-/// (diagnosis.hpp, computed on the same pipeline).
-/// @throws InvalidInput for an unknown or repeated object name, or as the stages throw
+/// the utility-based ARPlace (utility.hpp evaluatePlaceUtility on the final grid with the required
+/// yaw of each cell; for two objects the facing direction of the best product), the best cell by
+/// utility and by probability, with two objects and AnswerOptions::plans the plans A-E
+/// (plans.hpp), and the diagnosis (diagnosis.hpp, computed on the same pipeline). Timings in
+/// report.timingMs: the stages, "travel_time" (mask and Dijkstra), "utility", "plans", "diagnosis".
+/// @throws InvalidInput for an unknown or repeated object name, plans with one object or without
+///         the scene's put_down (field "put_down"), or as the stages throw
 QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const std::vector<std::string>& objects,
                         const GridGeometry& world, const AnswerOptions& options = {});
 

@@ -149,6 +149,8 @@ void expectSameScene(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.task.wSuccess, b.task.wSuccess);
   EXPECT_EQ(a.task.wTime, b.task.wTime);
   EXPECT_EQ(a.task.wEnergy, b.task.wEnergy);
+  EXPECT_EQ(a.task.manipulationSeconds, b.task.manipulationSeconds);
+  EXPECT_EQ(a.task.twoObjectThreshold, b.task.twoObjectThreshold);
   EXPECT_EQ(a.models, b.models);
   ASSERT_EQ(a.putDown.has_value(), b.putDown.has_value());
   if (a.putDown) {
@@ -484,6 +486,16 @@ INSTANTIATE_TEST_SUITE_P(
         Mutation{"  w_time: 0.1", "  w_time: [1]", "task.w_time", "expected a number"},
         Mutation{"  w_energy: 0.0", "  w_energy: abc", "task.w_energy", "expected a number, got 'abc'"},
         Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  w_fun: 1", "task.w_fun", "unknown field"},
+        Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  manipulation_s: -5", "task.manipulation_s",
+                 "must be >= 0, got '-5'"},
+        Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  manipulation_s: abc", "task.manipulation_s",
+                 "expected a number"},
+        Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  two_object_threshold: 1.5", "task.two_object_threshold",
+                 "must be in [0, 1], got '1.5'"},
+        Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  two_object_threshold: -0.1", "task.two_object_threshold",
+                 "must be in [0, 1]"},
+        Mutation{"  w_energy: 0.0", "  w_energy: 0.0\n  two_object_threshold: .nan", "task.two_object_threshold",
+                 "not a finite number"},
         // models
         Mutation{"models: ../models", "models: \"\"", "models", "must not be empty"},
         Mutation{"models: ../models", "models: [a]", "models", "expected a string"},
@@ -508,6 +520,20 @@ TEST(SceneYaml, WholeFileErrors) {
   EXPECT_EQ(syntax.rfind("scene.yaml: not valid YAML at line", 0), 0u) << syntax;
   EXPECT_NE(errorOf("version: 1\n? [a, b]\n: 1\nrobot: {pose: [0, 0, 0]}\n").find("field names must be strings"),
             std::string::npos);
+}
+
+TEST(SceneYaml, PlanSettingsOfTheTaskDefaultAndParse) {
+  const Scene a = parseScene(kValid, "scene.yaml");
+  EXPECT_EQ(a.task.manipulationSeconds, 20.0);  // dissertation 7.5.2
+  EXPECT_EQ(a.task.twoObjectThreshold, 0.85);
+  const Scene b = parseScene(
+      mutate(kValid, "  w_energy: 0.0", "  w_energy: 0.0\n  manipulation_s: 12.5\n  two_object_threshold: 0.6"),
+      "scene.yaml");
+  EXPECT_EQ(b.task.manipulationSeconds, 12.5);
+  EXPECT_EQ(b.task.twoObjectThreshold, 0.6);
+  const Scene c = parseScene(sceneToYaml(b), "roundtrip.yaml");
+  EXPECT_EQ(c.task.manipulationSeconds, 12.5);
+  EXPECT_EQ(c.task.twoObjectThreshold, 0.6);
 }
 
 TEST(SceneYaml, RoundTripOfTheValidScene) {
