@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace arplace {
 namespace {
 
@@ -68,6 +70,113 @@ TEST(ResultJson, NoPlaceGivesNulls) {
   const nlohmann::json j = nlohmann::json::parse(io::queryReportToJson(r));
   EXPECT_FALSE(j["best"]["found"].get<bool>());
   for (const char* k : {"arm", "edge", "grasp", "utility", "scheme"}) EXPECT_TRUE(j["best"][k].is_null()) << k;
+}
+
+
+PlaceChoice choice(double x, double y, double p, double u, double t) {
+  PlaceChoice c;
+  c.found = true;
+  c.ix = 3;
+  c.iy = 4;
+  c.x = x;
+  c.y = y;
+  c.yaw = 1.5;
+  c.p = p;
+  c.utility = u;
+  c.seconds = t;
+  c.joules = std::numeric_limits<double>::quiet_NaN();
+  return c;
+}
+
+TEST(ResultJson, UtilityFieldsBesideTheContractFields) {
+  QueryReport r = sampleReport(false);
+  r.byUtility = choice(2.375, 1.725, 0.6, 13.5, 45.0);
+  r.byProbability = choice(2.0, 1.0, 0.7, -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::infinity());
+  r.utility = 13.5;
+  r.weights.wTime = 0.1;
+  const nlohmann::json j = nlohmann::json::parse(io::queryReportToJson(r));
+  EXPECT_DOUBLE_EQ(j["u_star"].get<double>(), 13.5);
+  EXPECT_DOUBLE_EQ(j["best"]["utility"].get<double>(), 13.5);
+  EXPECT_DOUBLE_EQ(j["best"]["travel_s"].get<double>(), 45.0);
+  EXPECT_TRUE(j["best"]["energy_j"].is_null());  // not computed (NaN)
+  EXPECT_TRUE(j["best_by_utility"]["found"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["best_by_utility"]["travel_s"].get<double>(), 45.0);
+  EXPECT_DOUBLE_EQ(j["best_by_probability"]["p"].get<double>(), 0.7);
+  EXPECT_TRUE(j["best_by_probability"]["utility"].is_null());   // -inf
+  EXPECT_TRUE(j["best_by_probability"]["travel_s"].is_null());  // unreachable
+  EXPECT_DOUBLE_EQ(j["weights"]["w_time"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(j["weights"]["manipulation_s"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(j["weights"]["two_object_threshold"].get<double>(), 0.85);
+  EXPECT_FALSE(j.contains("plans"));
+  EXPECT_FALSE(j.contains("utility_note"));
+  // Without utility the choice objects are there with nulls.
+  const nlohmann::json k = nlohmann::json::parse(io::queryReportToJson(sampleReport(false)));
+  EXPECT_FALSE(k["best_by_utility"]["found"].get<bool>());
+  EXPECT_TRUE(k["best_by_utility"]["x"].is_null());
+  EXPECT_TRUE(k["best"]["travel_s"].is_null());
+}
+
+TEST(ResultJson, PlansAreAnArrayAThroughEWithTheirStepsAndTheChoice) {
+  QueryReport r = sampleReport(true);
+  TwoObjectPlans plans;
+  plans.objects = {"a", "b"};
+  for (int k = 0; k < kPlanCount; ++k) plans.plans[static_cast<std::size_t>(k)].kind = static_cast<PlanKind>(k);
+  PlanEvaluation& e = plans.plans[4];
+  e.feasible = true;
+  e.p = {0.847, 0.718};
+  e.arm = {Arm::Right, Arm::Left};
+  e.driveSeconds = 93.8;
+  e.manipulationSeconds = 40.0;
+  e.seconds = 133.8;
+  e.joules = 1000.0;
+  e.utility = 33.6;
+  PlanStep grasp;
+  grasp.kind = PlanStepKind::GraspBoth;
+  grasp.objects = {0, 1};
+  grasp.arms = {Arm::Right, Arm::Left};
+  grasp.p = {0.847, 0.718};
+  grasp.place = Pose2{2.35, 1.80, 1.5708};
+  grasp.driveSeconds = 53.9;
+  grasp.manipulationSeconds = 20.0;
+  grasp.utility = 12.9;
+  PlanStep put;
+  put.kind = PlanStepKind::PutBoth;
+  put.objects = {0, 1};
+  put.place = Pose2{5.0, 0.8, -1.5708};
+  put.driveSeconds = 39.9;
+  put.manipulationSeconds = 20.0;
+  put.utility = std::numeric_limits<double>::quiet_NaN();
+  e.steps = {grasp, put};
+  plans.plans[0].note = "no reachable place to grasp a";
+  plans.best = PlanKind::E;
+  plans.byThreshold = PlanKind::C;
+  plans.twoObjectP = 0.608;
+  r.plans = plans;
+  const nlohmann::json j = nlohmann::json::parse(io::queryReportToJson(r));
+  ASSERT_TRUE(j["plans"].is_array());
+  ASSERT_EQ(j["plans"].size(), 5u);
+  EXPECT_EQ(j["plans"][0]["plan"], "A");
+  EXPECT_FALSE(j["plans"][0]["feasible"].get<bool>());
+  EXPECT_TRUE(j["plans"][0]["utility"].is_null());
+  EXPECT_TRUE(j["plans"][0]["arms"].is_null());
+  EXPECT_EQ(j["plans"][0]["note"], "no reachable place to grasp a");
+  const nlohmann::json& pe = j["plans"][4];
+  EXPECT_EQ(pe["plan"], "E");
+  EXPECT_EQ(pe["description"], "grasp a and b from one place | put both");
+  EXPECT_DOUBLE_EQ(pe["seconds"].get<double>(), 133.8);
+  EXPECT_DOUBLE_EQ(pe["utility"].get<double>(), 33.6);
+  EXPECT_DOUBLE_EQ(pe["p"][1].get<double>(), 0.718);
+  EXPECT_EQ(pe["arms"][1], "left");
+  ASSERT_EQ(pe["steps"].size(), 2u);
+  EXPECT_EQ(pe["steps"][0]["action"], "grasp_both");
+  EXPECT_EQ(pe["steps"][0]["objects"][1], "b");
+  EXPECT_DOUBLE_EQ(pe["steps"][0]["drive_s"].get<double>(), 53.9);
+  EXPECT_EQ(pe["steps"][1]["action"], "put_both");
+  EXPECT_TRUE(pe["steps"][1]["utility"].is_null());
+  EXPECT_EQ(j["plan_choice"]["by_utility"], "E");
+  EXPECT_EQ(j["plan_choice"]["by_threshold"], "C");
+  EXPECT_DOUBLE_EQ(j["plan_choice"]["two_object_p"].get<double>(), 0.608);
 }
 
 }  // namespace
