@@ -6,17 +6,17 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
-FUZZ_SECONDS ?= 20
-FUZZ_TARGETS := gsm_json scene_yaml catalog_yaml grid_json
+FUZZ_SECONDS ?= 15
+FUZZ_TARGETS := gsm_json scene_yaml catalog_yaml grid_json robot_yaml gather_config_yaml experience_csv
 CMAKE_FLAGS ?=
 
 # Debian 12 packages the build, tests and demo need (README: "Dependencies").
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libcairo2-dev \
-  libsqlite3-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
+  libsqlite3-dev zlib1g-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
 
-.PHONY: demo test deps build unit sanitize fuzz consumer bench clean
+.PHONY: demo test deps build unit sanitize fuzz consumer bench clean datasets models
 
 demo: build
 	@mkdir -p demo_out
@@ -78,3 +78,22 @@ bench: build
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD) demo_out
+
+# The shipped experience of the B21r in MuJoCo (data/*.csv.gz) and its gathering reports: a few
+# minutes on two cores (docs/gathering.md "Shipped datasets"). Not part of `make test`.
+ARPLACE := ./$(BUILD)/apps/arplace
+datasets: build
+	rm -rf $(BUILD)/datasets && mkdir -p $(BUILD)/datasets
+	for g in side top; do \
+	  mkdir -p docs/reports/gather_$$g && $(ARPLACE) gather configs/gather_$$g.yaml --store $(BUILD)/datasets/$$g.sqlite --jobs $(JOBS) \
+	    --report docs/reports/gather_$$g --json docs/reports/gather_$$g/gather.json --quiet && \
+	  $(ARPLACE) store export --store $(BUILD)/datasets/$$g.sqlite --csv data/$${g}_right.csv.gz || exit 1; \
+	done
+
+# The shipped models, learned from the shipped datasets (tests/unit/learn/test_shipped_models.cpp
+# checks that this reproduces them), with their reports.
+models: build
+	for g in side top; do \
+	  mkdir -p docs/reports/learn_$${g}_right && $(ARPLACE) learn --store data/$${g}_right.csv.gz --grasp $$g --arm right --out models/$${g}_right.gsm.json \
+	    --report docs/reports/learn_$${g}_right --json docs/reports/learn_$${g}_right/learn.json || exit 1; \
+	done

@@ -51,10 +51,10 @@ Runner addStoreCommand(CLI::App& app) {
   sub->require_subcommand(1);
   CLI::App* in = sub->add_subcommand("import", "add the rows of a CSV file to a store (rows with an existing key are ignored)");
   in->add_option("--store", args->store, "experience store (SQLite file, created if missing)")->required();
-  in->add_option("--csv", args->csv, "CSV file with the header grasp,arm,obj_dx,...,duration_s")->required();
+  in->add_option("--csv", args->csv, "CSV file (.csv, or gzip-compressed .csv.gz) with the header grasp,arm,obj_dx,...,duration_s")->required();
   CLI::App* out = sub->add_subcommand("export", "write the rows of a store as CSV (atomically)");
   out->add_option("--store", args->store, "experience store (SQLite file)")->required();
-  out->add_option("--csv", args->csv, "CSV file to write")->required();
+  out->add_option("--csv", args->csv, "CSV file to write (gzip-compressed when it ends in .gz)")->required();
   out->add_option("--grasp", args->grasp, "only rows of this grasp");
   out->add_option("--arm", args->arm, "only rows of this arm (right, left)");
   args->importCommand = in;

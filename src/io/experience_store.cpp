@@ -2,9 +2,12 @@
 
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/gzip.hpp"
 
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -404,7 +407,18 @@ std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_vi
 }
 
 std::vector<Experience> readExperienceCsv(const std::filesystem::path& path) {
-  return parseExperienceCsv(readFile(path), path.string());
+  const std::string source = path.string();
+  if (hasGzipSuffix(source)) return parseExperienceCsv(gzipDecompress(readFile(path), source), source);
+  return parseExperienceCsv(readFile(path), source);
+}
+
+bool isExperienceCsvPath(const std::filesystem::path& path) {
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto endsWith = [&](std::string_view tail) {
+    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return endsWith(".csv") || endsWith(".csv.gz");
 }
 
 std::string formatExperienceCsv(const std::vector<Experience>& rows) {
@@ -436,7 +450,8 @@ std::string formatExperienceCsv(const std::vector<Experience>& rows) {
 
 void writeExperienceCsv(const std::vector<Experience>& rows, const std::filesystem::path& path) {
   for (std::size_t i = 0; i < rows.size(); ++i) checkExperience(rows[i], path.string(), "rows[" + std::to_string(i) + "]");
-  writeFileAtomically(path, formatExperienceCsv(rows));
+  const std::string text = formatExperienceCsv(rows);
+  writeFileAtomically(path, hasGzipSuffix(path.string()) ? gzipCompress(text) : text);
 }
 
 }  // namespace arplace::io

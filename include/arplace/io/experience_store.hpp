@@ -72,12 +72,16 @@ class ExperienceStore {
 /// may contain a comma, quote or line break); spaces and tabs around a field are ignored; the
 /// header must list exactly the 11 columns of kExperienceColumns in that order; empty lines are
 /// ignored. Numbers are decimal (C locale), sim_seed an unsigned 64-bit integer; every row must
-/// pass checkExperience.
+/// pass checkExperience. A path ending in ".gz" is read as gzip-compressed CSV (io/gzip.hpp).
 std::vector<Experience> readExperienceCsv(const std::filesystem::path& path);
+/// True for a path that names CSV rather than an SQLite store: it ends in ".csv" or ".csv.gz"
+/// (any letter case).
+bool isExperienceCsvPath(const std::filesystem::path& path);
 /// The same as readExperienceCsv for text in memory; `source` names it in messages.
 std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_view source);
 /// Writes atomically; doubles in the shortest form that reads back to the same bits (exact round
-/// trip). @throws arplace::InvalidInput for a row that fails checkExperience (nothing is written)
+/// trip); gzip-compressed (deterministically) when the path ends in ".gz".
+/// @throws arplace::InvalidInput for a row that fails checkExperience (nothing is written)
 void writeExperienceCsv(const std::vector<Experience>& rows, const std::filesystem::path& path);
 /// The CSV text writeExperienceCsv writes.
 std::string formatExperienceCsv(const std::vector<Experience>& rows);

@@ -1,6 +1,8 @@
 // The experience store (DESIGN.md §5): SQLite uniqueness, batch atomicity, deterministic reads,
 // and CSV import/export with an exact round trip and errors naming file, line and column.
 #include "arplace/io/experience_store.hpp"
+#include "arplace/io/gzip.hpp"
+#include "arplace/io/atomic_file.hpp"
 
 #include "arplace/error.hpp"
 #include "arplace/place/sampling.hpp"
@@ -296,6 +298,34 @@ TEST_F(StoreTest, CsvRoundTripIsExact) {
   for (std::size_t i = 0; i < rows.size(); ++i) expectIdentical(rows[i], back[i]);
   // Writing what was read gives the same bytes.
   EXPECT_EQ(arplace::io::formatExperienceCsv(back), arplace::io::formatExperienceCsv(rows));
+}
+
+TEST_F(StoreTest, GzipCompressedCsvRoundTripIsExactAndMatchesThePlainText) {
+  const auto rows = awkwardRows(40);
+  const fs::path gz = dir_ / "x.csv.gz";
+  arplace::io::writeExperienceCsv(rows, gz);
+  const std::string bytes = arplace::io::readFile(gz);
+  ASSERT_GE(bytes.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[0]), 0x1f);  // really compressed
+  const auto back = arplace::io::readExperienceCsv(gz);
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) expectIdentical(rows[i], back[i]);
+  EXPECT_EQ(arplace::io::gzipDecompress(bytes, "x"), arplace::io::formatExperienceCsv(rows));
+  EXPECT_TRUE(arplace::io::isExperienceCsvPath(gz));
+  EXPECT_TRUE(arplace::io::isExperienceCsvPath("LOG.CSV"));
+  EXPECT_FALSE(arplace::io::isExperienceCsvPath(dir_ / "store.sqlite"));
+  EXPECT_FALSE(arplace::io::isExperienceCsvPath("x.gz"));
+}
+
+TEST_F(StoreTest, CorruptGzipCsvNamesTheFile) {
+  const fs::path gz = dir_ / "broken.csv.gz";
+  arplace::io::writeFileAtomically(gz, "grasp,arm\n");  // not compressed
+  try {
+    arplace::io::readExperienceCsv(gz);
+    FAIL() << "accepted";
+  } catch (const arplace::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.csv.gz"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(StoreTest, StoreToCsvToStoreIsExact) {
