@@ -42,10 +42,8 @@ std::vector<Experience> readStore(const LearnArgs& args) {
   const std::filesystem::path path(args.store);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw InvalidInput(args.store, "--store", "no such file (an SQLite experience store or a .csv file)");
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".csv") return io::readExperienceCsv(path);
+    throw InvalidInput(args.store, "--store", "no such file (an SQLite experience store, a .csv or a .csv.gz file)");
+  if (io::isExperienceCsvPath(path)) return io::readExperienceCsv(path);
   const io::ExperienceStore store(path);
   return store.read(args.grasp, armFromString(args.arm));
 }
@@ -162,8 +160,10 @@ int runLearn(const LearnArgs& args) {
     j["energy"] = m.training.energy;
     j["r2"] = m.training.r2;
     j["training_accuracy"] = result.evaluation.trainingAccuracy;
+    j["training_accuracy_executed"] = result.evaluation.executedTrainingAccuracy;
     if (options.evaluate) {
       j["holdout_accuracy"] = result.evaluation.holdoutAccuracy;
+      j["holdout_accuracy_executed"] = result.evaluation.executedHoldoutAccuracy;
       j["leave_pose_out"] = {{"poses", result.evaluation.leaveOutPoses},
                              {"mean_landmark_error_m", result.evaluation.leaveOutMeanError},
                              {"mean_iou", result.evaluation.leaveOutMeanIou}};
@@ -205,7 +205,7 @@ int runLearn(const LearnArgs& args) {
 Runner addLearnCommand(CLI::App& app) {
   auto args = std::make_shared<LearnArgs>();
   CLI::App* sub = app.add_subcommand("learn", "learn a Generalized Success Model from an experience store");
-  sub->add_option("--store", args->store, "experience store: SQLite file, or a .csv file with the same columns")->required();
+  sub->add_option("--store", args->store, "experience store: SQLite file, or a .csv (or gzip-compressed .csv.gz) file with the same columns")->required();
   sub->add_option("--grasp", args->grasp, "grasp to learn (side, top, ...)")->required();
   sub->add_option("--arm", args->arm, "arm: right or left")->capture_default_str();
   sub->add_option("--out", args->out, "model file to write (*.gsm.json, atomically)")->required();

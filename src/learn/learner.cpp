@@ -227,7 +227,11 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
     const std::vector<bool> labels = successLabels(pose);
     PoseClassifier clf = PoseClassifier::train(pose.bases, labels, gamma, result.lengthScale, options.svm);
     r.supportVectors = clf.supportVectorCount();
-    for (std::size_t k = 0; k < labels.size(); ++k) r.trainingRight += clf.predict(pose.bases[k]) == labels[k] ? 1 : 0;
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const int right = clf.predict(pose.bases[k]) == labels[k] ? 1 : 0;
+      r.trainingRight += right;
+      if (pose.outcomes[k] != Outcome::Unreachable) r.executedTrainingRight += right;
+    }
     if (r.successes > 0) {
       std::vector<Vector2> successes;
       for (std::size_t k = 0; k < labels.size(); ++k)
@@ -313,11 +317,18 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
   info.svmC = options.svm.C;
   info.svmGamma = gamma;
   info.svmPositiveWeight = options.svm.positiveWeight;
-  long trainRight = 0, trainCount = 0;
+  result.model.note = "learned by arplace learn from " + options.source + ": " + std::to_string(info.experiments) +
+                      " experiences (" + std::to_string(info.executed) + " executed) at " + std::to_string(info.poses) +
+                      " object poses";
+  long trainRight = 0, trainCount = 0, executedRight = 0;
   for (const PoseResult& r : result.poses) {
     trainRight += r.trainingRight;
     trainCount += r.experiments;
+    executedRight += r.executedTrainingRight;
   }
+  result.evaluation.executedTrainingCount = info.executed;
+  result.evaluation.executedTrainingAccuracy =
+      info.executed > 0 ? static_cast<double>(executedRight) / static_cast<double>(info.executed) : 1.0;
   result.evaluation.trainingAccuracy = trainCount > 0 ? static_cast<double>(trainRight) / static_cast<double>(trainCount) : 1.0;
   result.evaluation.trainingCount = trainCount;
   info.trainingAccuracy = result.evaluation.trainingAccuracy;
@@ -341,7 +352,12 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
       for (std::size_t k = 0; k < held.size(); ++k)
         if (held[k]) {
           ++r.holdoutCount;
-          r.holdoutRight += clf.predict(pose.bases[k]) == (pose.outcomes[k] == Outcome::Success) ? 1 : 0;
+          const int right = clf.predict(pose.bases[k]) == (pose.outcomes[k] == Outcome::Success) ? 1 : 0;
+          r.holdoutRight += right;
+          if (pose.outcomes[k] != Outcome::Unreachable) {
+            ++r.executedHoldoutCount;
+            r.executedHoldoutRight += right;
+          }
         }
     });
     // Leave-pose-out and in-sample reconstruction against the SVM boundaries.
@@ -374,12 +390,14 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
       r.leaveOutSimple = isSimplePolygon(rec) && signedArea(rec) > 0.0;
     });
     LearnEvaluation& e = result.evaluation;
-    long hr = 0, hn = 0;
+    long hr = 0, hn = 0, ehr = 0, ehn = 0;
     double errSum = 0.0, iouSum = 0.0, fitErrSum = 0.0, fitIouSum = 0.0;
     int fitN = 0;
     for (const PoseResult& r : result.poses) {
       hr += r.holdoutRight;
       hn += r.holdoutCount;
+      ehr += r.executedHoldoutRight;
+      ehn += r.executedHoldoutCount;
       if (r.leaveOutError) {
         ++e.leaveOutPoses;
         errSum += *r.leaveOutError;
@@ -395,6 +413,8 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
     }
     e.holdoutCount = hn;
     e.holdoutAccuracy = hn > 0 ? static_cast<double>(hr) / static_cast<double>(hn) : 1.0;
+    e.executedHoldoutCount = ehn;
+    e.executedHoldoutAccuracy = ehn > 0 ? static_cast<double>(ehr) / static_cast<double>(ehn) : 1.0;
     if (e.leaveOutPoses > 0) {
       e.leaveOutMeanError = errSum / e.leaveOutPoses;
       e.leaveOutMeanIou = iouSum / e.leaveOutPoses;
@@ -408,6 +428,12 @@ LearnResult learnModel(const std::vector<Experience>& rows, const LearnOptions& 
   }
   result.model.validate(options.source);
   return result;
+}
+
+std::size_t modelNumberCount(const GeneralizedSuccessModel& m) {
+  std::size_t numbers = static_cast<std::size_t>(m.mean.size() + m.modes.size() + m.eigenvalues.size() + m.coefficients.size());
+  for (const auto& v : m.domain) numbers += v.size();
+  return numbers;
 }
 
 std::string learnReportMarkdown(const LearnResult& result, const std::string& storeName, const ReportPictures& pictures,
@@ -424,8 +450,7 @@ std::string learnReportMarkdown(const LearnResult& result, const std::string& st
   out << "- experiences: " << result.rows << " rows, " << m.training.executed << " executed, "
       << result.poses.size() << " object poses, " << boundaries << " with a classification boundary\n";
   if (result.skippedYaw > 0) out << "- skipped: " << result.skippedYaw << " rows whose base did not face the table\n";
-  std::size_t numbers = static_cast<std::size_t>(m.mean.size() + m.modes.size() + m.eigenvalues.size() + m.coefficients.size());
-  for (const auto& v : m.domain) numbers += v.size();
+  const std::size_t numbers = modelNumberCount(m);
   out << "- model size: " << numbers << " numbers, " << 4 * numbers << " bytes as 32-bit floats\n";
   out << "- landmarks: " << m.landmarkCount << ", kept modes: " << m.modeCount() << " (energy target "
       << fmt("%.3f", result.options.energy) << ")\n\n";
@@ -457,6 +482,13 @@ std::string learnReportMarkdown(const LearnResult& result, const std::string& st
   if (result.options.evaluate)
     out << "| hold-out (SVM on 2/3 per pose, tested on the other 1/3) | " << fmt("%.4f", e.holdoutAccuracy) << " | "
         << e.holdoutCount << " |\n";
+  out << "| training, executed episodes only | " << fmt("%.4f", e.executedTrainingAccuracy) << " | "
+      << e.executedTrainingCount << " |\n";
+  if (result.options.evaluate)
+    out << "| hold-out, executed episodes only | " << fmt("%.4f", e.executedHoldoutAccuracy) << " | "
+        << e.executedHoldoutCount << " |\n";
+  out << "\nRows labelled `unreachable` by a prefilter are easy negatives far from the boundary; the "
+         "executed-only rows measure the SVM where the outcome was uncertain.\n";
   out << "\nThe boundary is the zero contour of the decision function on a "
       << fmt("%.3f", result.options.svm.decisionResolution) << " m grid; of several, the one enclosing most successes.\n\n";
   if (!pictures.boundaries.empty()) out << "![Boundaries per pose (Fig. 3.13)](" << pictures.boundaries << ")\n\n";

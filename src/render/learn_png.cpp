@@ -70,6 +70,7 @@ void text(cairo_t* cr, const std::string& s, double x, double y, double size, bo
   cairo_text_extents(cr, s.c_str(), &ext);
   cairo_move_to(cr, centre ? x - ext.x_bearing - ext.width / 2.0 : x, y);
   cairo_show_text(cr, s.c_str());
+  cairo_new_path(cr);  // show_text leaves a current point: the next arc would draw a line from it
 }
 
 std::string number(double v, int decimals) {

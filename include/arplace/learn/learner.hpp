@@ -36,7 +36,7 @@ struct LearnOptions {
   bool evaluate = true;           ///< hold-out SVMs and leave-pose-out reconstruction
   double holdoutFraction = 1.0 / 3.0;  ///< per pose, stratified by success
   double iouResolution = 0.005;   ///< raster cell for intersection-over-union [m]
-  std::string source = "experiences";  ///< names the input in error messages
+  std::string source = "experiences";  ///< names the input in error messages and the model's note
 };
 
 /// Everything learned and measured about one object pose.
@@ -53,6 +53,9 @@ struct PoseResult {
   int trainingRight = 0;    ///< rows the all-data SVM classifies right
   int holdoutRight = 0;     ///< held-out rows the 2/3-data SVM classifies right
   int holdoutCount = 0;
+  int executedTrainingRight = 0;  ///< of trainingRight, rows that were executed (not prefilter-labelled)
+  int executedHoldoutRight = 0;   ///< of holdoutRight, executed rows
+  int executedHoldoutCount = 0;   ///< held-out executed rows
   /// Leave-pose-out: the model fitted without this pose, reconstructed at its features, against
   /// its SVM boundary (mean landmark distance [m] and intersection-over-union of the areas).
   std::optional<double> leaveOutError, leaveOutIou;
@@ -66,6 +69,11 @@ struct LearnEvaluation {
   double trainingAccuracy = 0.0;  ///< SVMs trained on all data, classifying it
   double holdoutAccuracy = 0.0;   ///< SVMs trained on 2/3 of each pose, classifying the other 1/3
   long trainingCount = 0, holdoutCount = 0;
+  /// The same accuracies over executed rows only (success or failure; the prefilters' `unreachable`
+  /// labels are easy negatives far from the boundary and inflate the accuracies above).
+  double executedTrainingAccuracy = 0.0;
+  double executedHoldoutAccuracy = 0.0;
+  long executedTrainingCount = 0, executedHoldoutCount = 0;
   int leaveOutPoses = 0;          ///< poses evaluated leave-pose-out
   int leaveOutNotSimple = 0;      ///< of those, reconstructions that are not a simple CCW polygon
   double leaveOutMeanError = 0.0; ///< [m]
@@ -141,6 +149,11 @@ struct ReportPictures {
   std::string aligned = "aligned.png";        ///< Fig. 3.14
   std::string modes = "modes.png";            ///< Fig. 3.15
 };
+
+/// The numbers of a model the online engine uses (mean, modes, eigenvalues, regression
+/// coefficients, domain): 4 bytes each as 32-bit floats (issue 4's 2 KB target; the
+/// dissertation's model took about 1800 bytes).
+std::size_t modelNumberCount(const GeneralizedSuccessModel& model);
 
 /// The learning report as Markdown: runtime table (Fig. 3.16), SVM parameters and accuracies,
 /// energies, R^2, domain, leave-pose-out evaluation, per-pose table and the pictures.

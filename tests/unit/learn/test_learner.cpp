@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -113,6 +115,29 @@ TEST(LearnLearner, RecoversAnalyticRegionAtHeldOutPoses) {
   EXPECT_GT(r.evaluation.leaveOutMeanIou, 0.75);
   EXPECT_LT(r.evaluation.fitMeanError, r.evaluation.leaveOutMeanError + 1e-12);
   EXPECT_TRUE(r.alignment.converged);
+}
+
+TEST(LearnLearner, ExecutedOnlyAccuraciesLeaveOutThePrefilterLabels) {
+  const LearnResult& r = ellipseResult();
+  const std::vector<Experience> rows = ellipseExperience(kDx, kDpsi);
+  const long executed = std::count_if(rows.begin(), rows.end(), [](const Experience& e) { return e.outcome != Outcome::Unreachable; });
+  ASSERT_GT(executed, 0);
+  ASSERT_LT(executed, static_cast<long>(rows.size()));
+  EXPECT_EQ(r.evaluation.executedTrainingCount, executed);
+  EXPECT_GT(r.evaluation.executedHoldoutCount, 0);
+  EXPECT_LT(r.evaluation.executedHoldoutCount, r.evaluation.holdoutCount);
+  // The unreachable rows lie far from the region: every one is classified right, so leaving them
+  // out lowers the accuracy (or keeps it at 1), by exactly their share of the right answers.
+  long rightAll = 0, rightExecuted = 0;
+  for (const PoseResult& p : r.poses) {
+    rightAll += p.trainingRight;
+    rightExecuted += p.executedTrainingRight;
+  }
+  const long unreachable = static_cast<long>(rows.size()) - executed;
+  EXPECT_EQ(rightAll - rightExecuted, unreachable);
+  EXPECT_DOUBLE_EQ(r.evaluation.executedTrainingAccuracy, static_cast<double>(rightExecuted) / static_cast<double>(executed));
+  EXPECT_LE(r.evaluation.executedTrainingAccuracy, r.evaluation.trainingAccuracy);
+  EXPECT_LE(r.evaluation.executedHoldoutAccuracy, r.evaluation.holdoutAccuracy + 1e-12);
 }
 
 TEST(LearnLearner, ResultDoesNotDependOnThreadCount) {
