@@ -22,4 +22,4 @@ strategy: grid
 runner: mujoco
 prefilters:
   - table_distance             # base radius from the robot file: saves 6,336 episodes (3.2.2)
-  # - {capability_map: {file: ../maps/b21r_right.capmap}}   # once a map has been built
+  - {capability_map: {file: ../maps/b21r_right.capmap}}   # kinematically unreachable (3.2.2; docs/capability-map.md)

@@ -21,4 +21,4 @@ strategy: grid
 runner: mujoco
 prefilters:
   - table_distance
-  # - {capability_map: {file: ../maps/b21r_right.capmap}}
+  - {capability_map: {file: ../maps/b21r_right.capmap}}   # kinematically unreachable (3.2.2; docs/capability-map.md)

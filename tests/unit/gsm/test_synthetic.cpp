@@ -386,8 +386,8 @@ void expectSameModel(const GeneralizedSuccessModel& a, const GeneralizedSuccessM
 }
 
 TEST_F(B21rModels, CommittedFilesEqualTheGenerator) {
-  // Regenerate with: make_synthetic_models models/ (tools/make_synthetic_models.cpp).
-  const std::string dir = std::string(ARPLACE_SOURCE_DIR) + "/models/";
+  // Regenerate with: make_synthetic_models models/synthetic/ (tools/make_synthetic_models.cpp).
+  const std::string dir = std::string(ARPLACE_SOURCE_DIR) + "/models/synthetic/";
   {
     SCOPED_TRACE("side_right.gsm.json");
     expectSameModel(io::loadModel(dir + "side_right.gsm.json"), side(), 1e-12);

@@ -1,0 +1,11 @@
+# Which grasps each object type uses, and which Generalized Success Model serves each grasp and
+# arm (DESIGN.md §4, docs/scene-format.md). Model paths are relative to this file. A grasp without
+# a left-arm model gets its left-arm places by mirroring the right-arm model (dissertation 5.4).
+# SYNTHETIC models: hand-made analytic B21r success regions fitted by the PDM machinery, not learned
+# from experience (tools/make_synthetic_models.cpp, docs/model-format.md). Kept for tests whose
+# answers follow from the analytic regions; the shipped learned models are in the directory above.
+robot_radius: 0.25                # [m] B21r base, for obstacles and travel time
+types: {cup: [side], glass: [top], plate: [side], knife: [top]}
+grasps:
+  side: {right: side_right.gsm.json}
+  top: {right: top_right.gsm.json}
