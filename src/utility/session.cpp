@@ -183,6 +183,14 @@ struct Session::State {
   void refresh() {
     const auto start = Clock::now();
     SessionCounters n;
+    std::map<std::string, double> ms{{"arplaces", 0.0},    {"obstacles", 0.0}, {"two_objects", 0.0},
+                                     {"travel_time", 0.0}, {"utility", 0.0},   {"plans", 0.0}};
+    auto lap = Clock::now();
+    auto charge = [&](const char* stage) {
+      const auto now = Clock::now();
+      ms[stage] += std::chrono::duration<double, std::milli>(now - lap).count();
+      lap = now;
+    };
     if (!occupancyValid) {
       if (options.obstacles) {
         ObstacleOptions o = options.obstacleOptions;
@@ -203,6 +211,7 @@ struct Session::State {
       invalidateCombined();
       ++n.repeller;
     }
+    charge("obstacles");
     QueryOptions q;
     q.keepArmGrids = true;
     for (const SceneObject& o : scene.objects) {
@@ -216,6 +225,7 @@ struct Session::State {
       if (inPair(o.name)) twoValid = false;
       ++n.objectArplaces;
     }
+    charge("arplaces");
     const bool applyRepeller = options.repeller && !scene.failures.empty();
     // As answerQuery: p = p_S * (1 - p_O), then * p_R when there are failures.
     auto combine = [&](const Grid& basic, Grid& out) {
@@ -231,6 +241,7 @@ struct Session::State {
       c.utilityValid = false;
       ++n.combined;
     }
+    charge("obstacles");
     if (!pair.empty()) {
       if (!twoValid) {
         two = combineTwoObjects(objects[pair[0]].arplace, objects[pair[1]].arplace);
@@ -247,6 +258,7 @@ struct Session::State {
         ++n.pairCombined;
       }
     }
+    charge("two_objects");
     if (!blockedValid) {
       blocked = blockedCells(scene, world, catalog.robotRadius);
       blockedValid = true;
@@ -261,6 +273,7 @@ struct Session::State {
       plansValid = false;
       ++n.travelTime;
     }
+    charge("travel_time");
     // As evaluatePlaceUtility, with the mask and the search shared by every place.
     auto evaluate = [&](const Grid& probability, const Grid& requiredYaw, TravelCostGrids& costs, Grid& joules,
                         Grid& utility, PlaceChoice& byUtility, PlaceChoice& byProbability) {
@@ -313,6 +326,7 @@ struct Session::State {
       ++n.utility;
     }
 
+    charge("utility");
     // Plans A-E: their inputs are built as evaluatePlans expects them, with the refinements in
     // the pipeline's order (obstacles, then the repeller when there are failures).
     if (pair.empty() || !scene.putDown) {
@@ -349,6 +363,7 @@ struct Session::State {
       }
     }
 
+    charge("plans");
     result.objects.clear();
     for (const SceneObject& o : scene.objects) result.objects.push_back(objects[o.name].place);
     result.pair.reset();
@@ -356,6 +371,7 @@ struct Session::State {
     result.plans = plans;
     result.recomputed = n;
     result.refreshMs = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    result.stageMs = std::move(ms);
     last = n;
     total += n;
   }
@@ -547,6 +563,101 @@ void Session::setPutDown(std::optional<Pose2> pose) {
     throw InvalidInput(kSource, "put_down", "not a finite pose");
   s_->scene.putDown = pose ? std::optional<Pose2>(Pose2{pose->x, pose->y, normalizeAngle(pose->yaw)}) : std::nullopt;
   s_->plansValid = false;
+}
+
+void Session::applyScene(const Scene& next) {
+  validateScene(next, kSource);
+  const Scene& cur = s_->scene;
+  if (next.version != cur.version || next.grid.resolution != cur.grid.resolution ||
+      next.grid.bounds != cur.grid.bounds)
+    throw InvalidInput(kSource, "grid", "a session keeps its grid; start a new session for another one");
+  if (next.samples.objectSamples != cur.samples.objectSamples || next.samples.seed != cur.samples.seed)
+    throw InvalidInput(kSource, "samples", "a session keeps its sample count and seed");
+  if (next.models != cur.models) throw InvalidInput(kSource, "models", "a session keeps its models");
+  if (next.tables.size() != cur.tables.size())
+    throw InvalidInput(kSource, "tables", "a session keeps its set of tables (update them with setTable)");
+  for (const Table& t : next.tables)
+    if (cur.findTable(t.name) == nullptr)
+      throw InvalidInput(kSource, "tables", "unknown table '" + t.name + "' (a session keeps its set of tables)");
+  for (const SceneObject& o : next.objects) checkTypesKnown(o, s_->catalog);
+  if (!s_->world.cellOf(next.robot.pose.translation()))
+    throw InvalidInput(kSource, "robot.pose", "the robot is outside the session's world grid");
+
+  // Robot.
+  const RobotEstimate& r = cur.robot;
+  if (r.covariance != next.robot.covariance || !sameParticles(r.particles, next.robot.particles))
+    setRobotEstimate(next.robot);
+  else if (!samePose(r.pose, next.robot.pose))
+    moveRobot(next.robot.pose);
+  // Tables.
+  for (const Table& t : next.tables) {
+    const Table& old = *s_->scene.findTable(t.name);
+    if (!sameOutline(old, t) || !sameMatrix(old.covariance, t.covariance)) setTable(t);
+  }
+  // Obstacles by name.
+  auto findObstacle = [](const Scene& sc, const std::string& name) -> const Obstacle* {
+    for (const Obstacle& o : sc.obstacles)
+      if (o.name == name) return &o;
+    return nullptr;
+  };
+  std::vector<std::string> gone;
+  for (const Obstacle& o : s_->scene.obstacles)
+    if (findObstacle(next, o.name) == nullptr) gone.push_back(o.name);
+  for (const std::string& name : gone) removeObstacle(name);
+  for (const Obstacle& o : next.obstacles) {
+    const Obstacle* old = findObstacle(s_->scene, o.name);
+    if (old == nullptr) {
+      addObstacle(o);
+    } else if (old->length != o.length || old->width != o.width || old->covariance.has_value() != o.covariance.has_value()) {
+      removeObstacle(o.name);
+      addObstacle(o);
+    } else if (!samePose(old->pose, o.pose) || !sameMatrix(old->covariance, o.covariance)) {
+      moveObstacle(o.name, o.pose, o.covariance);
+    }
+  }
+  {
+    std::vector<std::string> before, after;
+    for (const Obstacle& o : s_->scene.obstacles) before.push_back(o.name);
+    for (const Obstacle& o : next.obstacles) after.push_back(o.name);
+    // The occupancies are summed in scene order: a new order is a new grid (round-off).
+    if (before != after) s_->occupancyValid = false;
+    s_->scene.obstacles = next.obstacles;
+  }
+  // Objects by name.
+  gone.clear();
+  for (const SceneObject& o : s_->scene.objects)
+    if (next.findObject(o.name) == nullptr) gone.push_back(o.name);
+  for (const std::string& name : gone) removeObject(name);
+  for (const SceneObject& o : next.objects) {
+    const SceneObject* old = s_->scene.findObject(o.name);
+    if (old == nullptr) {
+      addObject(o);
+      continue;
+    }
+    if (old->table != o.table) {
+      removeObject(o.name);
+      addObject(o);
+      continue;
+    }
+    if (old->position != o.position || old->yaw != o.yaw || old->covariance != o.covariance)
+      setObjectEstimate(o.name, o.position, o.yaw, o.covariance);
+    if (s_->scene.findObject(o.name)->types != o.types) setObjectTypes(o.name, o.types);
+  }
+  s_->scene.objects = next.objects;
+  s_->choosePair();
+  // Failures.
+  const std::vector<Vector2>& f = s_->scene.failures;
+  const bool appended = next.failures.size() >= f.size() && std::equal(f.begin(), f.end(), next.failures.begin());
+  if (!appended) clearFailures();
+  for (std::size_t i = s_->scene.failures.size(); i < next.failures.size(); ++i) recordFailure(next.failures[i]);
+  // Weights and put-down place.
+  const TaskWeights& w = s_->scene.task;
+  if (w.arms != next.task.arms || w.wSuccess != next.task.wSuccess || w.wTime != next.task.wTime ||
+      w.wEnergy != next.task.wEnergy || w.manipulationSeconds != next.task.manipulationSeconds ||
+      w.twoObjectThreshold != next.task.twoObjectThreshold)
+    setWeights(next.task);
+  const auto& pd = s_->scene.putDown;
+  if (pd.has_value() != next.putDown.has_value() || (pd && !samePose(*pd, *next.putDown))) setPutDown(next.putDown);
 }
 
 const SessionResult& Session::result() {

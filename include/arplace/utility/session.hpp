@@ -48,6 +48,7 @@
 /// of updates that arrived together. Core library: no I/O.
 
 #include "arplace/grid/grid.hpp"
+#include "arplace/place/benchmark.hpp"
 #include "arplace/place/catalog.hpp"
 #include "arplace/place/obstacles.hpp"
 #include "arplace/place/query.hpp"
@@ -59,6 +60,7 @@
 #include "arplace/utility/utility.hpp"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -133,6 +135,10 @@ struct SessionResult {
   std::optional<TwoObjectPlans> plans;
   SessionCounters recomputed;               ///< what this refresh recomputed
   double refreshMs = 0.0;                   ///< wall clock of this refresh [ms]
+  /// Wall clock per stage of this refresh [ms]: "arplaces", "obstacles" (occupancy, repeller,
+  /// combined grids), "two_objects", "travel_time" (passability and Dijkstra), "utility", "plans"
+  /// (plan inputs and evaluatePlans); 0 for stages that were not recomputed.
+  std::map<std::string, double> stageMs;
 };
 
 /// A belief that is updated incrementally (see the file comment). Value semantics are not needed:
@@ -186,6 +192,15 @@ class Session {
   void setWeights(const TaskWeights& weights);
   /// The put-down place of the plans (e.g. a dishwasher), or none.
   void setPutDown(std::optional<Pose2> pose);
+  /// Brings the session to the belief `next` (for example the next scene file of a timeline) by
+  /// the updates above, found by comparing it with the current belief field by field: robot
+  /// (moveRobot or setRobotEstimate), tables (setTable), obstacles and objects by name (added,
+  /// removed, moved, new estimate or type belief), failures, weights and put-down place. The order
+  /// of objects and obstacles becomes that of `next`. The grid, samples (seed), models and the set
+  /// of tables must not change (a session keeps them).
+  /// @throws InvalidInput, before changing anything, for an invalid `next` or one that changes what
+  ///         a session keeps
+  void applyScene(const Scene& next);
 
   // ---- results ----
 
@@ -229,6 +244,24 @@ class Session {
   struct State;
   std::unique_ptr<State> s_;
 };
+
+/// The case study's belief when both objects are known and the robot chooses its plan (step 5 of
+/// the demo's timeline, scenes/case_study/05_plan_choice.scene.yaml, built in code so that the
+/// benchmarks need no files): the kitchen with eight pieces of furniture, obj1 and obj2 with two
+/// types each and unknown yaw, both arms, w_T = 0.1, the dishwasher as put-down place.
+Scene makeCaseStudyScene();
+
+/// The session benchmark (bench/bench_session.cpp and `arplace bench`), `runs` runs per case
+/// after one warm-up, on makeCaseStudyScene() with `catalog`:
+///  - "case_study_step": a new session and its first result (two objects, two types, two arms,
+///    four edges, obstacles, travel time, the two-object place, plans A-E); steps "overall" and
+///    the stages of SessionResult::stageMs;
+///  - "session_robot_moved": the robot moves back and forth by 5 cm (travel time, utilities,
+///    plans are recomputed);
+///  - "session_obstacle_added": a chair appears and disappears again;
+///  - "session_object_estimate": obj1's estimate alternates between two covariances.
+/// Each case has an "overall" row (resolution 0.05 m, samples = the scene's object samples).
+std::vector<BenchmarkRow> runSessionBenchmark(const ModelCatalog& catalog, int runs);
 
 /// The required final yaw of each cell of a two-object ARPlace: its best product's facing
 /// direction, NaN where the scheme is None (p12 = 0).

@@ -5,6 +5,7 @@
 #include "arplace/utility/session.hpp"
 
 #include "arplace/error.hpp"
+#include "arplace/io/scene_yaml.hpp"
 #include "arplace/place/report.hpp"
 #include "arplace/utility/passability.hpp"
 #include "arplace/utility/plans.hpp"
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <set>
 
 namespace arplace {
 namespace {
@@ -422,6 +424,54 @@ TEST_F(SessionTest, BadUpdatesThrowAndLeaveTheBeliefUnchanged) {
   EXPECT_EQ(session.lastRecomputed().total(), 0);
 }
 
+TEST_F(SessionTest, ApplySceneFindsTheUpdatesOfTheNextBelief) {
+  Scene next = session.scene();
+  next.robot.pose = Pose2{3.8, 3.0, kPi};
+  next.obstacles.push_back(Obstacle{"chair", Pose2{2.2, 1.85, 0.0}, 0.45, 0.45, Matrix2::Identity() * 0.0004});
+  session.applyScene(next);
+  session.result();
+  // A robot move and a new obstacle: no object pose is resampled.
+  EXPECT_EQ(session.lastRecomputed().objectArplaces, 0);
+  EXPECT_EQ(session.lastRecomputed().occupancy, 1);
+  EXPECT_EQ(session.lastRecomputed().travelTime, 1);
+  expectEqualsFullRecomputation(session);
+
+  next.objects[1].types = {{"cup", 1.0}};
+  next.objects[0].covariance = Vector3(0.0025, 0.0025, 0.0).asDiagonal();
+  std::swap(next.objects[0], next.objects[1]);  // a new order: the pair becomes obj2, obj1
+  next.failures.push_back(Vector2(2.3, 1.5));
+  next.task.wTime = 0.2;
+  session.applyScene(next);
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().objectArplaces, 2);
+  EXPECT_EQ(session.lastRecomputed().travelTime, 0);
+  EXPECT_EQ(session.pairObjects(), (std::vector<std::string>{"obj2", "obj1"}));
+  expectEqualsFullRecomputation(session);
+
+  next.obstacles.erase(next.obstacles.begin());  // the worktable goes
+  next.failures.clear();
+  next.objects.pop_back();
+  session.applyScene(next);
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().objectArplaces, 0);
+  expectEqualsFullRecomputation(session);
+
+  session.applyScene(next);  // the same belief again
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().total(), 0);
+
+  Scene other = next;
+  other.samples.seed = 9;
+  EXPECT_THROW(session.applyScene(other), InvalidInput);
+  other = next;
+  other.grid.resolution = 0.1;
+  EXPECT_THROW(session.applyScene(other), InvalidInput);
+  other = next;
+  other.tables[0].name = "counter";
+  other.objects[0].table = "counter";
+  EXPECT_THROW(session.applyScene(other), InvalidInput);
+}
+
 TEST(SessionConstruction, RejectsABadPairAndARobotOutsideTheGrid) {
   SessionOptions o;
   o.pair = {"obj1", "obj1"};
@@ -444,6 +494,29 @@ TEST(SessionConstruction, ExplicitPairIsUsed) {
   ASSERT_TRUE(r.plans.has_value());
   EXPECT_EQ(r.plans->objects[0], "obj2");
   expectEqualsFullRecomputation(session);
+}
+
+TEST(CaseStudyScene, EqualsTheTimelinesPlanChoiceStep) {
+#ifdef ARPLACE_SOURCE_DIR
+  const std::string path = std::string(ARPLACE_SOURCE_DIR) + "/scenes/case_study/05_plan_choice.scene.yaml";
+  EXPECT_EQ(io::sceneToYaml(makeCaseStudyScene()), io::sceneToYaml(io::loadScene(path)));
+#else
+  GTEST_SKIP() << "ARPLACE_SOURCE_DIR not defined";
+#endif
+}
+
+TEST(CaseStudyScene, SessionBenchmarkHasAnOverallRowPerCase) {
+  Scene s = makeCaseStudyScene();
+  const std::vector<BenchmarkRow> rows = runSessionBenchmark(testing::syntheticCatalog(), 1);
+  std::set<std::string> cases, overall;
+  for (const BenchmarkRow& r : rows) {
+    cases.insert(r.caseName);
+    if (r.step == "overall") overall.insert(r.caseName);
+    EXPECT_GE(r.medianMs, 0.0);
+  }
+  EXPECT_EQ(cases, (std::set<std::string>{"case_study_step", "session_robot_moved", "session_obstacle_added",
+                                          "session_object_estimate"}));
+  EXPECT_EQ(overall, cases);
 }
 
 TEST(TwoObjectRequiredYaw, NanWhereThereIsNoScheme) {
