@@ -150,8 +150,8 @@ Pose2 trueCommandedPose(const Pose2& placeInPerceivedRfs, const TrialState& trut
   return objectRfsFrame(truth.object).between(arrival);
 }
 
-PlaceChoice fixedPlace(double objDx, Arm arm, const FixedStrategyOptions& options, double robotRadius) {
-  PlaceChoice c;
+BaseChoice fixedPlace(double objDx, Arm arm, const FixedStrategyOptions& options, double robotRadius) {
+  BaseChoice c;
   c.found = true;
   c.place = Pose2{std::min(-(options.sumDx - objDx), -robotRadius), arm == Arm::Right ? options.dy : -options.dy, 0.0};
   return c;
@@ -172,7 +172,7 @@ std::vector<BasePose2> candidateBases(const CandidateLattice& lattice, double ro
   return out;
 }
 
-PlaceChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
+BaseChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
                                      const std::vector<BasePose2>& candidates) {
   std::vector<ReachabilityScore> scores = reachabilityScores(map, grasp, candidates);
   if (!map.header().rollFree) {
@@ -181,7 +181,7 @@ PlaceChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isom
       if (other[i].score > scores[i].score || (other[i].score == scores[i].score && other[i].index > scores[i].index))
         scores[i] = other[i];
   }
-  PlaceChoice c;
+  BaseChoice c;
   const long best = bestReachability(scores);
   if (best < 0) return c;
   const ReachabilityScore& s = scores[static_cast<std::size_t>(best)];
@@ -191,9 +191,9 @@ PlaceChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isom
   return c;
 }
 
-PlaceChoice nearestReachablePlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
+BaseChoice nearestReachablePlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
                                   const std::vector<BasePose2>& candidates, const Vector2& robot) {
-  PlaceChoice c;
+  BaseChoice c;
   double bestDistance = std::numeric_limits<double>::infinity();
   const Eigen::Isometry3d other = flipped(grasp);
   for (const BasePose2& base : candidates) {
@@ -210,7 +210,7 @@ PlaceChoice nearestReachablePlace(const CapabilityMap& map, const Eigen::Isometr
   return c;
 }
 
-PlaceChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& model, bool mirror, double objDx,
+BaseChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& model, bool mirror, double objDx,
                          double objDpsi, double sigmaObj, double sigmaObjYaw, double sigmaRob,
                          const ArplaceStrategyOptions& options, std::uint64_t seed) {
   EdgeProblem problem;
@@ -225,7 +225,7 @@ PlaceChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& mod
   problem.seed = seed;
   problem.resolution = options.resolution;
   const Grid& grid = engine.compute(problem);
-  PlaceChoice c;
+  BaseChoice c;
   if (engine.validBoundaryCount() == 0 || grid.geometry().cellCount() == 0) return c;
   const CellValue best = argmax(grid);
   if (!best.valid() || !(best.value > 0.0f)) return c;
@@ -255,7 +255,7 @@ PlacementChooser::PlacementChooser(const PlacementConfig& config, const Placemen
     throw InvalidInput("", "object", "no grasp pose for object '" + config.object + "' with grasp '" + config.grasp + "'");
 }
 
-PlaceChoice PlacementChooser::choose(PlacementStrategy strategy, const PlacementTrial& trial, const SweepLevel& level) {
+BaseChoice PlacementChooser::choose(PlacementStrategy strategy, const PlacementTrial& trial, const SweepLevel& level) {
   const Pose2& object = trial.perceived.object;  // the perceived object's RFS: dx = x, dpsi = yaw
   switch (strategy) {
     case PlacementStrategy::Arplace:

@@ -158,7 +158,7 @@ Pose2 objectRfsFrame(const Pose2& objectInEdge);
 Pose2 trueCommandedPose(const Pose2& placeInPerceivedRfs, const TrialState& truth, const TrialState& perceived);
 
 /// A strategy's place in the RFS of the perceived object.
-struct PlaceChoice {
+struct BaseChoice {
   bool found = false;   ///< false: the strategy has no place (the trial fails with reason "no_place")
   Pose2 place;          ///< (dx_rob, dy_rob, yaw) [m, m, rad]
   double score = 0.0;   ///< ARPLACE: p of the cell; capability strategies: reachability score; FIXED: 0
@@ -167,7 +167,7 @@ struct PlaceChoice {
 /// FIXED's place for an object at distance `objDx` from the edge (4.5, Fig. 4.29): dx_rob =
 /// min(-(sumDx - objDx), -robotRadius), dy_rob = options.dy (right arm) or -options.dy (left arm),
 /// facing the edge.
-PlaceChoice fixedPlace(double objDx, Arm arm, const FixedStrategyOptions& options, double robotRadius);
+BaseChoice fixedPlace(double objDx, Arm arm, const FixedStrategyOptions& options, double robotRadius);
 
 /// The candidate base poses of a lattice (row by row: dx from the table outwards, dy ascending).
 std::vector<BasePose2> candidateBases(const CandidateLattice& lattice, double robotRadius);
@@ -175,20 +175,20 @@ std::vector<BasePose2> candidateBases(const CandidateLattice& lattice, double ro
 /// INVERSE_REACHABILITY: the candidate with the highest reachabilityScores score for `grasp` (tool
 /// frame in the RFS), ties by index, then lattice order (bestReachability). For maps that are not
 /// roll-free the grasp turned by pi about its approach counts too (the gripper is symmetric).
-PlaceChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
+BaseChoice inverseReachabilityPlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
                                      const std::vector<BasePose2>& candidates);
 
 /// NEAREST_REACHABLE: among the candidates whose nearest capability-map sample of the grasp is
 /// reachable (lookupCapability, either finger orientation), the one nearest to `robot` (the
 /// perceived robot position in the RFS) [m]; ties by lattice order.
-PlaceChoice nearestReachablePlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
+BaseChoice nearestReachablePlace(const CapabilityMap& map, const Eigen::Isometry3d& grasp,
                                   const std::vector<BasePose2>& candidates, const Vector2& robot);
 
 /// ARPLACE: the argmax cell (first in row-major order on ties, like bestPlace of place/query.hpp)
 /// of the ARPlace of the perceived object at (objDx, objDpsi) with object covariance diag(sigmaObj^2,
 /// sigmaObj^2, sigmaObjYaw^2) and robot localisation covariance diag(sigmaRob^2, sigmaRob^2),
 /// facing the edge. Not found when the grid is empty or all 0.
-PlaceChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& model, bool mirror, double objDx,
+BaseChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& model, bool mirror, double objDx,
                          double objDpsi, double sigmaObj, double sigmaObjYaw, double sigmaRob,
                          const ArplaceStrategyOptions& options, std::uint64_t seed);
 
@@ -200,7 +200,7 @@ class PlacementChooser {
   ///         config's object and grasp is unknown
   PlacementChooser(const PlacementConfig& config, const PlacementResources& resources);
   /// The place `strategy` chooses from the perceived state of `trial` at `level`.
-  PlaceChoice choose(PlacementStrategy strategy, const PlacementTrial& trial, const SweepLevel& level);
+  BaseChoice choose(PlacementStrategy strategy, const PlacementTrial& trial, const SweepLevel& level);
 
  private:
   const PlacementConfig& config_;
@@ -216,7 +216,7 @@ struct PlacementTrialResult {
   PlacementStrategy strategy = PlacementStrategy::Arplace;
   double trueObjDx = 0.0, trueObjDpsi = 0.0;            ///< [m, rad]
   double perceivedObjDx = 0.0, perceivedObjDpsi = 0.0;  ///< [m, rad]
-  PlaceChoice choice;      ///< in the perceived object's RFS
+  BaseChoice choice;      ///< in the perceived object's RFS
   Pose2 commanded;         ///< in the true object's RFS: what the episode was asked (before its noise)
   Outcome outcome = Outcome::Failure;
   std::string reason;      ///< "" on success, "no_place" when the strategy had none

@@ -36,14 +36,14 @@ void expectPose(const Pose2& actual, const Pose2& expected, double tol = 1e-12) 
 
 TEST(FixedStrategy, KeepsTheOffsetOfSection45) {
   // Fig. 4.29 left: the cup 0.3 m from the edge -> the robot 0.38 m from it, dy_rob = -0.09 m.
-  const PlaceChoice a = fixedPlace(0.3, Arm::Right, {}, 0.25);
+  const BaseChoice a = fixedPlace(0.3, Arm::Right, {}, 0.25);
   EXPECT_TRUE(a.found);
   EXPECT_NEAR(a.place.x, -0.38, 1e-12);
   EXPECT_NEAR(a.place.y, -0.09, 1e-12);
   EXPECT_EQ(a.place.yaw, 0.0);
   EXPECT_NEAR(a.place.x - 0.3, -0.68, 1e-12);  // dx_rob + dx_obj = 0.68 m apart
   // Fig. 4.29 right: the cup 0.5 m from the edge -> as close as the radius allows.
-  const PlaceChoice b = fixedPlace(0.5, Arm::Right, {}, 0.25);
+  const BaseChoice b = fixedPlace(0.5, Arm::Right, {}, 0.25);
   EXPECT_NEAR(b.place.x, -0.25, 1e-12);
   EXPECT_NEAR(b.place.y, -0.09, 1e-12);
   // The switch-over at dx_obj = 0.68 - radius, and never closer than the radius.
@@ -52,7 +52,7 @@ TEST(FixedStrategy, KeepsTheOffsetOfSection45) {
   for (double dx = -0.2; dx < 1.0; dx += 0.01) EXPECT_LE(fixedPlace(dx, Arm::Right, {}, 0.3).place.x, -0.3);
   // The left arm stands on the mirrored side.
   EXPECT_NEAR(fixedPlace(0.3, Arm::Left, {}, 0.25).place.y, 0.09, 1e-12);
-  const PlaceChoice c = fixedPlace(0.1, Arm::Right, FixedStrategyOptions{0.7, -0.2}, 0.25);
+  const BaseChoice c = fixedPlace(0.1, Arm::Right, FixedStrategyOptions{0.7, -0.2}, 0.25);
   EXPECT_NEAR(c.place.x, -0.6, 1e-12);
   EXPECT_NEAR(c.place.y, -0.2, 1e-12);
 }
@@ -186,7 +186,7 @@ Eigen::Isometry3d cupGrasp(double dx, double dpsi) {
 TEST(InverseReachability, ChoosesTheBestScoredCandidate) {
   const std::vector<BasePose2> bases = candidateBases(CandidateLattice{}, 0.25);
   const Eigen::Isometry3d grasp = cupGrasp(0.2, -kPi / 2);
-  const PlaceChoice c = inverseReachabilityPlace(rightMap(), grasp, bases);
+  const BaseChoice c = inverseReachabilityPlace(rightMap(), grasp, bases);
   ASSERT_TRUE(c.found);
   EXPECT_LE(c.place.x, -0.25);
   EXPECT_EQ(c.place.yaw, 0.0);
@@ -204,7 +204,7 @@ TEST(NearestReachable, NoReachableCandidateIsNearer) {
   const std::vector<BasePose2> bases = candidateBases(CandidateLattice{}, 0.25);
   const Eigen::Isometry3d grasp = cupGrasp(0.25, -1.3);
   const Vector2 robot(-1.6, 0.7);
-  const PlaceChoice c = nearestReachablePlace(rightMap(), grasp, bases, robot);
+  const BaseChoice c = nearestReachablePlace(rightMap(), grasp, bases, robot);
   ASSERT_TRUE(c.found);
   const double chosen = std::hypot(c.place.x - robot.x(), c.place.y - robot.y());
   EXPECT_TRUE(lookupCapability(rightMap(), graspInBase(grasp, BasePose2{c.place.x, c.place.y, 0.0})).reachable);
@@ -217,7 +217,7 @@ TEST(NearestReachable, NoReachableCandidateIsNearer) {
 
 TEST(ArplaceStrategy, ChoosesTheCellOfHighestProbability) {
   EdgeArplace engine;
-  const PlaceChoice c = arplacePlace(engine, sideModel(), false, 0.2, -kPi / 2, 0.05, 0.0, 0.05, {}, 5);
+  const BaseChoice c = arplacePlace(engine, sideModel(), false, 0.2, -kPi / 2, 0.05, 0.0, 0.05, {}, 5);
   ASSERT_TRUE(c.found);
   const Grid& grid = engine.probability();
   const CellValue best = argmax(grid);
@@ -229,11 +229,11 @@ TEST(ArplaceStrategy, ChoosesTheCellOfHighestProbability) {
   EXPECT_LT(c.place.x, 0.0);  // in front of the edge
   // Deterministic for a seed.
   EdgeArplace other;
-  const PlaceChoice d = arplacePlace(other, sideModel(), false, 0.2, -kPi / 2, 0.05, 0.0, 0.05, {}, 5);
+  const BaseChoice d = arplacePlace(other, sideModel(), false, 0.2, -kPi / 2, 0.05, 0.0, 0.05, {}, 5);
   EXPECT_EQ(c.place.x, d.place.x);
   EXPECT_EQ(c.place.y, d.place.y);
   // Mirrored (left arm): the mirror image across dy = 0 for the mirrored object.
-  const PlaceChoice m = arplacePlace(other, sideModel(), true, 0.2, kPi / 2, 0.05, 0.0, 0.05, {}, 5);
+  const BaseChoice m = arplacePlace(other, sideModel(), true, 0.2, kPi / 2, 0.05, 0.0, 0.05, {}, 5);
   ASSERT_TRUE(m.found);
   EXPECT_NEAR(m.place.x, c.place.x, 1e-9);
   EXPECT_NEAR(m.score, c.score, 1e-6);
