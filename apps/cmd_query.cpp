@@ -28,6 +28,7 @@ struct QueryArgs {
   std::string layers;
   double repellerRadius = 0.25;
   bool noDiagnosis = false;
+  bool plans = false;
 };
 
 std::vector<std::string> splitNames(const std::string& list) {
@@ -70,6 +71,54 @@ std::vector<std::string> queriedObjects(const QueryArgs& args, const Scene& scen
   return names;
 }
 
+// <dir>/<stem>_utility<ext> beside the probability picture <dir>/<stem><ext>.
+std::filesystem::path utilityPngPath(const std::filesystem::path& png) {
+  const std::string ext = png.has_extension() ? png.extension().string() : std::string(".png");
+  return png.parent_path() / (png.stem().string() + "_utility" + ext);
+}
+
+std::string seconds(double t) {
+  if (!std::isfinite(t)) return "inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", t);
+  return buf;
+}
+
+void printChoice(const char* label, const PlaceChoice& c) {
+  if (!c.found) {
+    std::printf("%s: none\n", label);
+    return;
+  }
+  std::printf("%s: x=%.3f y=%.3f yaw=%.4f p=%.3f utility %s, travel %s", label, c.x, c.y, c.yaw, c.p,
+              std::isfinite(c.utility) ? seconds(c.utility).c_str() : "-inf", seconds(c.seconds).c_str());
+  if (std::isfinite(c.joules)) std::printf(", energy %.0f J", c.joules);
+  std::printf("\n");
+}
+
+// The table of Fig. 7.15: per plan p(obj1), p(obj2), t(plan), u(plan).
+void printPlans(const TwoObjectPlans& plans) {
+  std::printf("plans (%s, %s): t = drives + manipulations, u = (p1 + p2) * w_S - w_T * t\n", plans.objects[0].c_str(),
+              plans.objects[1].c_str());
+  std::printf("  plan  p(%s)  p(%s)  arms   t(plan)   u(plan)  steps\n", plans.objects[0].c_str(),
+              plans.objects[1].c_str());
+  for (const PlanEvaluation& e : plans.plans) {
+    const std::string kind(toString(e.kind));
+    if (!e.feasible) {
+      std::printf("  %s)    -      -      -        -         -      %s (%s)\n", kind.c_str(),
+                  describePlan(e.kind, plans.objects[0], plans.objects[1]).c_str(), e.note.c_str());
+      continue;
+    }
+    const std::string arms = std::string(1, toString(e.arm[0])[0] == 'r' ? 'R' : 'L') +
+                             std::string(1, toString(e.arm[1])[0] == 'r' ? 'R' : 'L');
+    std::printf("  %s)   %.3f  %.3f  %s  %7.1f s  %7.1f s  %s\n", kind.c_str(), e.p[0], e.p[1], arms.c_str(), e.seconds,
+                e.utility, describePlan(e.kind, plans.objects[0], plans.objects[1]).c_str());
+  }
+  const auto name = [](const std::optional<PlanKind>& k) { return k ? std::string(toString(*k)) : std::string("none"); };
+  std::printf("best plan by utility: %s; by the two-object threshold rule (p12 %.3f vs %.2f): %s\n",
+              name(plans.best).c_str(), plans.twoObjectP, plans.threshold, name(plans.byThreshold).c_str());
+  std::printf("plans evaluated in %.2f ms (%d travel-time runs besides the robot's)\n", plans.ms, plans.dijkstraRuns);
+}
+
 render::Overlay overlayFor(const Scene& scene, const ModelCatalog& catalog, const std::string& title,
                            double repellerRadius) {
   render::Overlay overlay;
@@ -95,12 +144,17 @@ int runQuery(const QueryArgs& args) {
   const Scene scene = io::loadScene(args.scene);
   const ModelCatalog catalog = io::loadCatalog(io::modelsDirectory(scene, args.scene));
   const std::vector<std::string> names = queriedObjects(args, scene);
+  if (args.plans && names.size() != 2)
+    throw InvalidInput("arplace query", "--plans", "plans need two objects: give --objects A,B");
+  if (args.plans && !scene.putDown)
+    throw InvalidInput(args.scene, "put_down", "--plans needs a put-down pose (put_down: [x, y, yaw]), the scene has none");
 
   const GridGeometry world = sceneGridGeometry(scene, 1.2);
   AnswerOptions options;
   options.keepLayers = !args.layers.empty();
   options.diagnose = !args.noDiagnosis;
   options.repellerOptions.radius = args.repellerRadius;
+  options.plans = args.plans;
   QueryAnswer answer = answerQuery(scene, catalog, names, world, options);
   QueryReport& report = answer.report;
   if (!report.utilityNote.empty()) std::cerr << "arplace: warning: " << report.utilityNote << '\n';
@@ -112,6 +166,18 @@ int runQuery(const QueryArgs& args) {
     if (!report.scheme.empty()) overlay.title += " (" + report.scheme + ")";
     if (report.best.found) overlay.best = Vector2(report.best.x, report.best.y);
     render::writeGridPng(answer.probability, args.png, render::ColorScale::Probability, overlay);
+    // The utility-based ARPlace beside it (blue scale, -inf black): <stem>_utility.png.
+    if (!answer.utility.data().empty()) {
+      render::Overlay u = overlay;
+      u.title = "Utility for " + what + (report.scheme.empty() ? "" : " (" + report.scheme + ")") + " [s]";
+      if (report.utility) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, ", u* = %.1f s", *report.utility);
+        u.title += buf;
+      }
+      u.isobars.clear();
+      render::writeGridPng(answer.utility, utilityPngPath(args.png), render::ColorScale::Utility, u);
+    }
   }
   if (!args.layers.empty()) {
     std::filesystem::create_directories(args.layers);
@@ -148,8 +214,19 @@ int runQuery(const QueryArgs& args) {
                 "%zu failure(s) repelled\n",
                 report.obstacles.basicMax, report.obstacles.shapes, report.obstacles.robotRadius,
                 report.obstacles.occupiedAtBest, report.repeller.failures.size());
+    if (report.byUtility.found || report.byProbability.found) {
+      std::printf("utility (w_success %g s, w_time %g, w_energy %g): u* %s\n", report.weights.wSuccess,
+                  report.weights.wTime, report.weights.wEnergy,
+                  report.utility ? seconds(*report.utility).c_str() : "none");
+      printChoice("best by utility", report.byUtility);
+      printChoice("best by probability", report.byProbability);
+    }
     std::printf("p_max %.3f, diagnosis %s, query computed in %.2f ms (%d edge problems)\n", report.pMax,
                 report.diagnosis.c_str(), report.timingMs.at("overall"), report.edgesComputed);
+    if (report.timingMs.count("travel_time"))
+      std::printf("travel time %.2f ms, utility %.2f ms\n", report.timingMs.at("travel_time"),
+                  report.timingMs.at("utility"));
+    if (report.plans) printPlans(*report.plans);
   }
   return 0;
 }
@@ -159,11 +236,14 @@ int runQuery(const QueryArgs& args) {
 Runner addQueryCommand(CLI::App& app) {
   auto args = std::make_shared<QueryArgs>();
   CLI::App* sub = app.add_subcommand(
-      "query", "ARPlace for one object or two (obstacles, repeller): best place, p*, arm, edge, grasp, scheme, diagnosis");
+      "query", "ARPlace for one object or two (obstacles, repeller, utility): best place by utility and by probability, "
+               "u*, p*, travel time, arm, edge, grasp, scheme, plans, diagnosis");
   sub->add_option("scene", args->scene, "scene file (*.scene.yaml)")->required();
   sub->add_option("--object", args->object, "object name (required when the scene has several)");
   sub->add_option("--objects", args->objects, "two object names A,B: the place to grasp both at once (RL/LR)");
-  sub->add_option("--png", args->png, "write the final probability grid as a PNG picture");
+  sub->add_option("--png", args->png,
+                  "write the final probability grid as a PNG picture, and the utility grid beside it as "
+                  "<stem>_utility.png");
   sub->add_option("--json", args->json, "write the result as JSON ('-' for stdout)");
   sub->add_option("--grid", args->grid, "write the final grid as JSON (OccupancyGrid layout with floats)");
   sub->add_option("--layers", args->layers,
@@ -172,6 +252,9 @@ Runner addQueryCommand(CLI::App& app) {
   sub->add_option("--repeller-radius", args->repellerRadius,
                   "distance at which the repeller of a failure reaches 1 [m] (default 0.25)");
   sub->add_flag("--no-diagnosis", args->noDiagnosis, "skip the diagnosis (it recomputes the query up to twice)");
+  sub->add_flag("--plans", args->plans,
+                "with --objects A,B: evaluate plans A-E (one at a time, one after the other, both at once; "
+                "needs the scene's put_down) and print the table of Fig. 7.15");
   return [args] { return runQuery(*args); };
 }
 

@@ -39,7 +39,10 @@ objects:
 task:
   arms: [right, left]
   w_success: 30                   # seconds (dissertation 6.2)
-  w_time: 0                       # travel time is not weighed yet
+  w_time: 0                       # 0: the best place is the most probable one; the case study
+                                  # weighs time with 0.1 (7.3.3, Fig. 7.15), see docs/utility.md
   w_energy: 0
+  manipulation_s: 20              # seconds per grasp or put-down in plans (7.5.2)
+  two_object_threshold: 0.85      # grasp both at once when p12 >= this (rule of 5.6.3.3)
 models: ../models
-put_down: [5.2, 0.6, -1.5708]     # the dishwasher, for plans
+put_down: [5.2, 0.6, -1.5708]     # the dishwasher, facing south: the end of every plan (--plans)

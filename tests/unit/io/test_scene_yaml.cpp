@@ -712,6 +712,8 @@ TEST(SceneYaml, ShippedKitchenScene) {
   EXPECT_EQ(s.grid.resolution, 0.05);
   EXPECT_EQ(s.samples.objectSamples, 100);
   EXPECT_TRUE(s.putDown.has_value());
+  EXPECT_EQ(s.task.manipulationSeconds, 20.0);
+  EXPECT_EQ(s.task.twoObjectThreshold, 0.85);
   EXPECT_FALSE(s.obstacles.empty());
 
   // cup1 stands about 0.2 m from its nearest edge with the handle to the right of a robot there:
