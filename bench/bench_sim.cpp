@@ -1,12 +1,14 @@
 // Simulator throughput (issue 3: at least 10 episodes per second per core; dissertation: one
 // episode per about 50 s in Gazebo). Run: ./build/bench/arplace_bench_sim
 //
-// BM_Episode runs one navigate-reach-grasp-lift episode of the B21r in MuJoCo per iteration,
-// cycling through base positions of one object pose that the capability map does not discard
-// (a success region, its border with controller_stuck / arm_collision, and reachable misses), so
-// the rate is that of the episodes a gathering really executes. items_per_second = episodes/s on
-// one core (one runner, one thread).
+// BM_Episode* runs one navigate-reach-grasp-lift episode of the B21r in MuJoCo per iteration,
+// cycling through 200 requests spread evenly over the episodes the shipped datasets really
+// executed (data/{side,top}_right.csv.gz: the rows the prefilters did not label), so the rate is
+// that of a gathering's executed episodes, with their mix of successes, controller failures and
+// early IK failures. items_per_second = episodes per second on one core (one runner, one thread);
+// success_share should match the dataset's (side 1,713 / 4,529 = 0.38, top 1,109 / 2,045 = 0.54).
 
+#include "arplace/io/experience_store.hpp"
 #include "arplace/io/robot_yaml.hpp"
 #include "arplace/sim/mujoco_episode.hpp"
 
@@ -20,20 +22,27 @@ namespace {
 using namespace arplace;
 
 std::vector<EpisodeRequest> requests(const std::string& grasp) {
+  const std::vector<Experience> rows =
+      io::readExperienceCsv(std::string(ARPLACE_SOURCE_DIR) + "/data/" + grasp + "_right.csv.gz");
+  std::vector<const Experience*> executed;
+  for (const Experience& e : rows)
+    if (e.outcome != Outcome::Unreachable) executed.push_back(&e);
   std::vector<EpisodeRequest> out;
-  std::uint64_t seed = 1;
-  for (double dx = -0.70; dx <= -0.29; dx += 0.05)
-    for (double dy = -0.45; dy <= 0.16; dy += 0.05) {
-      EpisodeRequest r;
-      r.grasp = grasp;
-      r.arm = Arm::Right;
-      r.objDx = 0.37;
-      r.objDpsi = grasp == "side" ? -kPi / 2.0 : -2.0 * kPi / 3.0;
-      r.robDx = dx;
-      r.robDy = dy;
-      r.seed = seed++;
-      out.push_back(r);
-    }
+  const std::size_t n = 200;
+  for (std::size_t k = 0; k < n && !executed.empty(); ++k) {
+    const Experience& e = *executed[k * executed.size() / n];
+    EpisodeRequest r;
+    r.grasp = e.grasp;
+    r.object = grasp == "side" ? "cup" : "glass";
+    r.arm = e.arm;
+    r.objDx = e.objDx;
+    r.objDpsi = e.objDpsi;
+    r.robDx = e.robDx;
+    r.robDy = e.robDy;
+    r.robDpsi = e.robDpsi;
+    r.seed = e.simSeed;
+    out.push_back(r);
+  }
   return out;
 }
 
