@@ -2,13 +2,16 @@
 
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/catalog_yaml.hpp"
 #include "arplace/place/benchmark.hpp"
+#include "arplace/utility/session.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <string>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 namespace arplace::cli {
 namespace {
@@ -18,26 +21,47 @@ struct BenchArgs {
   std::string cases = "all";
   int runs = 100;
   int samples = 100;
+  std::string models = "models";
 };
 
 int runBench(const BenchArgs& args) {
-  if (args.cases != "all" && args.cases != "single_edge" && args.cases != "refinements")
-    throw InvalidInput("arplace bench", "--cases", "expected all, single_edge or refinements, got '" + args.cases + "'");
+  if (args.cases != "all" && args.cases != "single_edge" && args.cases != "refinements" && args.cases != "session")
+    throw InvalidInput("arplace bench", "--cases",
+                       "expected all, single_edge, refinements or session, got '" + args.cases + "'");
   std::vector<BenchmarkRow> rows;
-  if (args.cases != "refinements") rows = runFig412Benchmark({0.05, 0.025}, args.samples, args.runs);
-  if (args.cases != "single_edge") {
+  if (args.cases == "all" || args.cases == "single_edge")
+    rows = runFig412Benchmark({0.05, 0.025}, args.samples, args.runs);
+  if (args.cases == "all" || args.cases == "refinements") {
     const std::vector<BenchmarkRow> more = runRefinementBenchmark(args.runs);
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  std::string sessionModels;
+  if (args.cases == "all" || args.cases == "session") {
+    // The case study on the shipped models when they are there, else the in-code synthetic ones.
+    ModelCatalog catalog;
+    if (std::filesystem::exists(std::filesystem::path(args.models) / "catalog.yaml")) {
+      catalog = io::loadCatalog(args.models);
+      sessionModels = args.models + "/catalog.yaml";
+    } else {
+      catalog = makeBenchCatalog();
+      sessionModels = "the in-code synthetic models (no " + args.models + "/catalog.yaml)";
+    }
+    const std::vector<BenchmarkRow> more = runSessionBenchmark(catalog, args.runs);
     rows.insert(rows.end(), more.begin(), more.end());
   }
   std::printf("ARPlace runtimes, %d runs per case, one core (cf. dissertation Figs. 4.12, 5.12; 5.3, 5.8)\n", args.runs);
   std::printf("single_edge: one edge, %d object samples, 2 m x 2 m; obstacles_kitchen: 10 pieces of furniture, exact\n"
               "convolution with the pose uncertainty; query_*: the bench kitchen, 6 m x 5 m, obstacles included\n",
               args.samples);
-  std::printf("%-18s %-12s %8s %12s %12s %12s %14s %10s %14s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
+  if (!sessionModels.empty())
+    std::printf("case_study_step, session_*: the chapter-7 kitchen (two objects, two types, two arms, four edges,\n"
+                "obstacles, travel time, plans A-E) on %s; session_* are incremental updates\n",
+                sessionModels.c_str());
+  std::printf("%-24s %-12s %8s %12s %12s %12s %14s %10s %14s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
               "p90 [ms]", "naive med [ms]", "speed-up", "dissert. [ms]");
   nlohmann::json out = {{"rows", nlohmann::json::array()}};
   for (const BenchmarkRow& r : rows) {
-    std::printf("%-18s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution, r.medianMs,
+    std::printf("%-24s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution, r.medianMs,
                 r.p10Ms, r.p90Ms);
     if (r.naiveMedianMs)
       std::printf(" %14.3f %9.0fx", *r.naiveMedianMs, *r.speedupVsNaive);
@@ -78,7 +102,9 @@ Runner addBenchCommand(CLI::App& app) {
   sub->add_option("--runs", args->runs, "runs per case (default 100)")->check(CLI::Range(1, 100000));
   sub->add_option("--samples", args->samples, "object samples of the single-edge case (default 100)")
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--cases", args->cases, "all (default), single_edge (Fig. 4.12) or refinements");
+  sub->add_option("--cases", args->cases,
+                  "all (default), single_edge (Fig. 4.12), refinements or session (the chapter-7 case study)");
+  sub->add_option("--models", args->models, "model directory of the session cases (default models)");
   return [args] { return runBench(*args); };
 }
 
