@@ -4,6 +4,7 @@
 #include "arplace/place/obstacles.hpp"
 #include "arplace/utility/passability.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -71,7 +72,8 @@ struct Evaluator {
   TravelTimePlanner& planner;
   int runs = 0;
   const TravelTimeField* fromRobot = nullptr;
-  TravelTimeField fromPutDown;
+  const TravelTimeField* fromPutDown = nullptr;  // &toPutDown when the model is its own reversal
+  TravelTimeField fromPutDownOwn;
   TravelTimeField toPutDown;  // reversed model, started at the put-down pose
   bool putDownBlocked = false;
   Index2 putDownCell = Index2(-1, -1);
@@ -83,12 +85,10 @@ struct Evaluator {
     return f;
   }
 
-  // The utility-best cell of `g` seen from the start of `field` (eq. 6.1 with the task weights).
+  // The utility-best cell of `g` seen from the start of `field` (eq. 6.1 with the task weights),
+  // visiting only the cells with p > 0.
   PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, const TravelTimeField& field) const {
-    const TravelCostGrids costs = field.costGrids(requiredYaw);
-    const Grid joules = energyGrid(costs, world.energy);
-    const Grid utility = utilityGrid(probability, costs.seconds, &joules, world.task, world.energy);
-    return bestByUtility(utility, probability, costs.seconds, &joules, &requiredYaw);
+    return bestByUtilityFrom(field, probability, requiredYaw, world.task, world.energy);
   }
 
   // The leg from a grasp place to the put-down pose.
@@ -175,13 +175,13 @@ struct Evaluator {
   PlanEvaluation oneAtATime(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib) {
     const PlaceChoice c1 = choose(a.anyArm.probability, a.anyArm.requiredYaw, *fromRobot);
     if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name);
-    const PlaceChoice c2 = choose(b.anyArm.probability, b.anyArm.requiredYaw, fromPutDown);
+    const PlaceChoice c2 = choose(b.anyArm.probability, b.anyArm.requiredYaw, *fromPutDown);
     if (!c2.found) return infeasible(kind, "no place to grasp " + b.name + " reachable from the put-down pose");
     PlanEvaluation e;
     e.kind = kind;
     e.steps.push_back(graspStep(c1, *fromRobot, ia, armAt(a.anyArm, c1)));
     e.steps.push_back(putStep(e.steps.back(), {ia}));
-    e.steps.push_back(graspStep(c2, fromPutDown, ib, armAt(b.anyArm, c2)));
+    e.steps.push_back(graspStep(c2, *fromPutDown, ib, armAt(b.anyArm, c2)));
     e.steps.push_back(putStep(e.steps.back(), {ib}));
     e.p[static_cast<std::size_t>(ia)] = c1.p;
     e.p[static_cast<std::size_t>(ib)] = c2.p;
@@ -191,14 +191,25 @@ struct Evaluator {
     return e;
   }
 
-  // C or D with the first grasp by `firstArm`.
-  PlanEvaluation oneAfterOther(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib, Arm firstArm) {
+  // An upper bound of u(C or D) once the first place c1 is known: the second grasp at most as
+  // likely as the best cell of its grid, the two remaining legs at least as long as driving from c1
+  // straight to the put-down pose (a concatenated path is a path), energy at least the handling.
+  double oneAfterOtherBound(const PlaceChoice& c1, const GraspPlaceGrid& gb) const {
+    const double p2 = std::max(0.0, static_cast<double>(argmax(gb.probability).value));
+    const double t1 = fromRobot->costTo(c1.ix, c1.iy, c1.yaw).seconds;
+    const bool exact = !putDownBlocked && !(world.blocked.at(c1.ix, c1.iy) > 0.5f);
+    const double rest = exact ? toPutDown.costTo(c1.ix, c1.iy, c1.yaw).seconds : 0.0;
+    const double joules = 4.0 * world.energy.graspJoules;
+    return planUtility(c1.p, p2, t1 + rest + 3.0 * world.task.manipulationSeconds, joules, world.task, world.energy);
+  }
+
+  // C or D with the first grasp by `firstArm` from `c1` (the utility-best cell of that arm's grid).
+  PlanEvaluation oneAfterOther(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib, Arm firstArm,
+                               const PlaceChoice& c1) {
     const Arm secondArm = firstArm == Arm::Right ? Arm::Left : Arm::Right;
-    const GraspPlaceGrid& ga = a.byArm(firstArm);
     const GraspPlaceGrid& gb = b.byArm(secondArm);
     const std::string arms = std::string(toString(firstArm)) + " arm for " + a.name + ", " +
                              std::string(toString(secondArm)) + " arm for " + b.name;
-    const PlaceChoice c1 = choose(ga.probability, ga.requiredYaw, *fromRobot);
     if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name + " (" + arms + ")");
     const TravelTimeField from1 = run(Pose2{c1.x, c1.y, c1.yaw}, world.motion);
     const PlaceChoice c2 = choose(gb.probability, gb.requiredYaw, from1);
@@ -221,8 +232,25 @@ struct Evaluator {
     bool haveRight = false, haveLeft = false;
     for (const Arm arm : world.task.arms) (arm == Arm::Right ? haveRight : haveLeft) = true;
     if (!haveRight || !haveLeft) return infeasible(kind, "needs both arms in the task");
-    PlanEvaluation r = oneAfterOther(kind, a, ia, b, ib, Arm::Right);
-    PlanEvaluation l = oneAfterOther(kind, a, ia, b, ib, Arm::Left);
+    const PlaceChoice c1r = choose(a.byArm(Arm::Right).probability, a.byArm(Arm::Right).requiredYaw, *fromRobot);
+    const PlaceChoice c1l = choose(a.byArm(Arm::Left).probability, a.byArm(Arm::Left).requiredYaw, *fromRobot);
+    // Branch and bound: the assignment with the higher bound first; the other is skipped (it
+    // cannot win) when its bound is below what the first achieved. The result equals evaluating
+    // both.
+    const double bound[2] = {c1r.found ? oneAfterOtherBound(c1r, b.byArm(Arm::Left)) : -kInf,
+                             c1l.found ? oneAfterOtherBound(c1l, b.byArm(Arm::Right)) : -kInf};
+    const bool leftFirst = bound[1] > bound[0];
+    PlanEvaluation r, l;
+    const auto evaluate = [&](Arm arm) {
+      (arm == Arm::Right ? r : l) = oneAfterOther(kind, a, ia, b, ib, arm, arm == Arm::Right ? c1r : c1l);
+    };
+    evaluate(leftFirst ? Arm::Left : Arm::Right);
+    const PlanEvaluation& done = leftFirst ? l : r;
+    const double otherBound = bound[leftFirst ? 0 : 1];
+    const Arm other = leftFirst ? Arm::Right : Arm::Left;
+    const bool skip = done.feasible && otherBound < done.utility - 1e-6;
+    if (skip) return done;
+    evaluate(other);
     if (!r.feasible && !l.feasible) {
       r.note += "; " + l.note;
       return r;
@@ -460,8 +488,18 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
     fromRobot = &robotField;
   }
   ev.fromRobot = fromRobot;
-  ev.fromPutDown = ev.run(world.putDown, world.motion);
-  ev.toPutDown = ev.run(world.putDown, reversed(world.motion));
+  // Driving from the put-down pose (A, B) and to it (every plan): one run when the model is its
+  // own reversal (equal forward and backward speeds and equal turn speeds, as the B21r's).
+  const MotionModel back = reversed(world.motion);
+  ev.toPutDown = ev.run(world.putDown, back);
+  const bool symmetric = back.forwardSpeed == world.motion.forwardSpeed &&
+                         back.turnLeftSpeed == world.motion.turnLeftSpeed;
+  if (symmetric) {
+    ev.fromPutDown = &ev.toPutDown;
+  } else {
+    ev.fromPutDownOwn = ev.run(world.putDown, world.motion);
+    ev.fromPutDown = &ev.fromPutDownOwn;
+  }
   ev.putDownCell = *geo.cellOf(world.putDown.translation());
   ev.putDownBlocked = world.blocked.at(ev.putDownCell(0), ev.putDownCell(1)) > 0.5f;
 

@@ -144,6 +144,50 @@ PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Gr
   return describe(bx, by, utility, probability, seconds, joules, requiredYaw);
 }
 
+PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                              const TaskWeights& weights, const EnergyModel& energy) {
+  requireWeights(weights);
+  requireSame(probability, requiredYaw, "probability and required-yaw grids must have the same geometry");
+  ARPLACE_REQUIRE(field.geometry() == probability.geometry(), "travel-time field and probability grid must match");
+  ARPLACE_REQUIRE(weights.wEnergy == 0.0 || (std::isfinite(energy.chargeWatts) && energy.chargeWatts > 0.0),
+                  "charge power must be > 0 when w_energy > 0");
+  // The same float roundings as costGridsInto, energyGrid and utilityGrid, the same order and
+  // ties as bestByUtility; cells with p <= 0 have u = -inf there and are skipped here.
+  PlaceChoice best;
+  float bu = 0.0f, bp = 0.0f, bt = 0.0f;
+  for (int iy = 0; iy < probability.height(); ++iy) {
+    for (int ix = 0; ix < probability.width(); ++ix) {
+      const float p = probability.at(ix, iy);
+      if (!(p > 0.0f)) continue;
+      const float yaw = requiredYaw.at(ix, iy);
+      ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
+      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, yaw);
+      const float t = static_cast<float>(c.seconds);
+      const TravelCost rounded{t, static_cast<float>(c.metres), static_cast<float>(c.radians)};
+      const float e = static_cast<float>(placeEnergy(rounded, energy));
+      const float u = static_cast<float>(utilityUnchecked(p, t, e, weights, energy.chargeWatts));
+      if (!std::isfinite(u)) continue;
+      const bool better = !best.found || u > bu || (u == bu && (p > bp || (p == bp && t < bt)));
+      if (!better) continue;
+      bu = u;
+      bp = p;
+      bt = t;
+      const Vector2 centre = probability.geometry().cellCentre(ix, iy);
+      best.found = true;
+      best.ix = ix;
+      best.iy = iy;
+      best.x = centre.x();
+      best.y = centre.y();
+      best.yaw = yaw;
+      best.utility = u;
+      best.p = p;
+      best.seconds = t;
+      best.joules = e;
+    }
+  }
+  return best;
+}
+
 PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
                               const Grid* joules, const Grid* requiredYaw) {
   requireInputs(utility, probability, seconds, joules, requiredYaw);

@@ -46,7 +46,12 @@
 /// each place (the put-down cell must be passable; a leg from a blocked cell falls back to a
 /// forward run). Other legs start a forward run from their start pose (the robot's: reused when
 /// given). A full evaluation is at most 6 Dijkstra runs besides the robot's (from the put-down pose
-/// forwards and backwards, and from each first-grasp place of C and D).
+/// forwards and backwards, and from each first-grasp place of C and D); a motion model that is its
+/// own reversal (equal forward and backward speeds and equal turn speeds, as the B21r's) needs one
+/// run at the put-down pose, and an arm assignment of C or D whose upper bound (its first place,
+/// the best probability of its second grid, the direct drive from its first place to the put-down
+/// pose) is below what the other assignment achieved is not driven at all: typically 3 runs.
+/// Grasp places are chosen with bestByUtilityFrom (only cells with p > 0 are visited).
 ///
 /// Core library: no I/O.
 

@@ -72,6 +72,16 @@ struct PlaceChoice {
 /// be nullptr. @throws PreconditionError if the geometries differ
 PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Grid& seconds, const Grid* joules,
                           const Grid* requiredYaw);
+/// bestByUtility for a probability grid seen from one travel-time field, visiting only the cells with
+/// p > 0 (cost proportional to them, not to the grid): the same choice, bit for bit, as
+/// bestByUtility(utilityGrid(probability, costs.seconds, &energyGrid(costs, energy), weights,
+/// energy), probability, costs.seconds, &joules, &requiredYaw) with costs =
+/// field.costGrids(requiredYaw). Used by plans.hpp, which asks it many times per evaluation.
+/// @throws PreconditionError if the geometries differ, a weight is negative or not finite, or the
+///         charge power is not positive while w_E > 0
+PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                              const TaskWeights& weights, const EnergyModel& energy);
+
 /// The cell of largest p > 0 (ties to the shorter travel time, then row-major), with its utility.
 PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
                               const Grid* joules, const Grid* requiredYaw);

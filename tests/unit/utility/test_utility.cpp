@@ -3,6 +3,7 @@
 #include "arplace/utility/utility.hpp"
 
 #include "arplace/error.hpp"
+#include "arplace/utility/passability.hpp"
 
 #include <gtest/gtest.h>
 
@@ -266,6 +267,51 @@ TEST(EvaluatePlaceUtility, TradesSuccessForTimeAroundATable) {
   EXPECT_NEAR(withEnergy.byUtility.utility,
               30.0 * withEnergy.byUtility.p - withEnergy.byUtility.seconds - withEnergy.byUtility.joules / 100.0, 1e-3);
   EXPECT_GT(withEnergy.byUtility.joules, EnergyModel{}.graspJoules);
+}
+
+
+TEST(BestByUtilityFrom, EqualsTheDenseChoiceBitForBit) {
+  // A table and an obstacle, random sparse probabilities with random yaws (some NaN: any yaw), a
+  // few exact ties; every weight combination.
+  Scene scene;
+  scene.robot.pose = Pose2{4.5, 3.9, -kPi / 2};
+  scene.tables.push_back(Table::rectangle("t", Pose2{3.1, 1.7, kPi / 2}, 1.2, 0.8));
+  scene.obstacles.push_back({"chair", Pose2{2.3, 1.1, 0.3}, 0.45, 0.45, std::nullopt});
+  const GridGeometry g = GridGeometry::covering(1.0, 0.0, 5.5, 4.5, 0.05);
+  const Grid blocked = blockedCells(scene, g, 0.25);
+  const TravelTimeField field = computeTravelTime(blocked, scene.robot.pose);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Grid p(g, 0.0f);
+    Grid yaw(g, std::numeric_limits<float>::quiet_NaN());
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (unit(rng) > 0.05) continue;
+        p.at(ix, iy) = trial % 4 == 0 ? 0.5f : static_cast<float>(unit(rng));  // ties in p
+        if (unit(rng) < 0.8) yaw.at(ix, iy) = static_cast<float>(-kPi + 2.0 * kPi * unit(rng));
+      }
+    TaskWeights w = weights(30.0 * (1 + trial % 3), trial % 2 == 0 ? 0.0 : 0.3 * trial, trial % 5 == 0 ? 0.5 : 0.0);
+    const EnergyModel energy;
+    const TravelCostGrids costs = field.costGrids(yaw);
+    const Grid joules = energyGrid(costs, energy);
+    const Grid u = utilityGrid(p, costs.seconds, &joules, w, energy);
+    const PlaceChoice dense = bestByUtility(u, p, costs.seconds, &joules, &yaw);
+    const PlaceChoice sparse = bestByUtilityFrom(field, p, yaw, w, energy);
+    ASSERT_EQ(dense.found, sparse.found) << trial;
+    EXPECT_EQ(dense.ix, sparse.ix) << trial;
+    EXPECT_EQ(dense.iy, sparse.iy) << trial;
+    EXPECT_EQ(dense.utility, sparse.utility) << trial;
+    EXPECT_EQ(dense.p, sparse.p) << trial;
+    EXPECT_EQ(dense.seconds, sparse.seconds) << trial;
+    EXPECT_EQ(dense.joules, sparse.joules) << trial;
+    EXPECT_TRUE(dense.yaw == sparse.yaw || (std::isnan(dense.yaw) && std::isnan(sparse.yaw))) << trial;
+  }
+  // Nothing with p > 0: not found.
+  EXPECT_FALSE(bestByUtilityFrom(field, Grid(g, 0.0f), Grid(g, 0.0f), weights(30, 1), EnergyModel{}).found);
+  EXPECT_THROW(bestByUtilityFrom(field, Grid(GridGeometry::covering(0, 0, 1, 1, 0.05)),
+                                 Grid(GridGeometry::covering(0, 0, 1, 1, 0.05)), weights(30, 1), EnergyModel{}),
+               PreconditionError);
 }
 
 }  // namespace
