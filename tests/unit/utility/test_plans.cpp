@@ -429,6 +429,13 @@ TEST(Plans, AChairOnTheTwoObjectPlaceFlipsThePlanToOneAtATime) {
   EXPECT_GT(p.plan(PlanKind::E).p[0], 0.9);
   EXPECT_GT(p.plan(PlanKind::E).p[1], 0.9);
   EXPECT_LT(p.plan(PlanKind::E).seconds, p.plan(PlanKind::C).seconds);
+  // E grasps from the query's own two-object place (the same grid, travel time and weights).
+  const PlanStep& both = p.plan(PlanKind::E).steps[0];
+  EXPECT_EQ(both.ix, before.report.byUtility.ix);
+  EXPECT_EQ(both.iy, before.report.byUtility.iy);
+  EXPECT_EQ(p.twoObjectP, before.report.best.p);
+  EXPECT_EQ(both.utility, *before.report.utility);
+  EXPECT_EQ(static_cast<float>(both.driveSeconds), static_cast<float>(before.report.byUtility.seconds));
   const Pose2 place = p.plan(PlanKind::E).steps[0].place;
   // The chair stands exactly on that place.
   s.obstacles.push_back({"chair", Pose2{place.x, place.y, 0.0}, 0.45, 0.45, Matrix2::Identity() * 0.0004});
