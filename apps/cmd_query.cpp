@@ -150,6 +150,13 @@ int runQuery(const QueryArgs& args) {
     throw InvalidInput(args.scene, "put_down", "--plans needs a put-down pose (put_down: [x, y, yaw]), the scene has none");
 
   const GridGeometry world = sceneGridGeometry(scene, 1.2);
+  if (args.plans && !world.cellOf(scene.putDown->translation())) {
+    const Vector2 hi = world.upperCorner();
+    char box[160];
+    std::snprintf(box, sizeof box, "(%.3f, %.3f) is outside the grid [%.3f, %.3f] x [%.3f, %.3f]; widen grid.bounds",
+                  scene.putDown->x, scene.putDown->y, world.origin.x(), hi.x(), world.origin.y(), hi.y());
+    throw InvalidInput(args.scene, "put_down", box);
+  }
   AnswerOptions options;
   options.keepLayers = !args.layers.empty();
   options.diagnose = !args.noDiagnosis;

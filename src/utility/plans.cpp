@@ -512,6 +512,9 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
   plans[2] = ev.oneAfterOtherBest(PlanKind::C, first, 0, second, 1);
   plans[3] = ev.oneAfterOtherBest(PlanKind::D, second, 1, first, 0);
   plans[4] = ev.both(both, out.twoObjectP);
+  if (ev.putDownBlocked)
+    for (PlanEvaluation& p : plans)
+      if (!p.feasible) p.note += " (the put-down pose lies inside a table or obstacle grown by the robot's radius)";
   for (const PlanEvaluation& p : plans)
     if (p.feasible && (!out.best || p.utility > plans[static_cast<std::size_t>(*out.best)].utility)) out.best = p.kind;
   out.byThreshold = selectByThreshold(plans, out.twoObjectP, out.threshold);

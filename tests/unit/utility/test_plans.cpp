@@ -468,6 +468,19 @@ TEST(Plans, MissingPutDownPoseIsInvalidInput) {
   EXPECT_THROW(answerQuery(s, catalog, {"g1"}, sceneGridGeometry(s), o), InvalidInput);
 }
 
+TEST(Plans, APutDownPoseInsideAnObstacleMakesEveryPlanInfeasibleWithANote) {
+  Corridor c;
+  for (int ix = 53; ix <= 57; ++ix)
+    for (int iy = 8; iy <= 12; ++iy) c.world.blocked.at(ix, iy) = 1.0f;
+  const TwoObjectPlans plans = evaluatePlans(c.world, c.first, c.second, c.both);
+  for (const PlanEvaluation& e : plans.plans) {
+    EXPECT_FALSE(e.feasible) << toString(e.kind);
+    EXPECT_NE(e.note.find("put-down pose lies inside"), std::string::npos) << e.note;
+  }
+  EXPECT_FALSE(plans.best);
+  EXPECT_FALSE(plans.byThreshold);
+}
+
 TEST(Plans, BadSettingsAndPosesAreInvalidInput) {
   Corridor c;
   c.world.task.manipulationSeconds = -1.0;
