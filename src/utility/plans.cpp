@@ -164,6 +164,12 @@ struct Evaluator {
     return a == 1 ? Arm::Left : Arm::Right;
   }
 
+  // Why a grid offers no place: nothing with p > 0, or nothing of it reachable.
+  static std::string noPlace(const Grid& probability, const std::string& what) {
+    const bool any = !probability.data().empty() && argmax(probability).value > 0.0f;
+    return any ? "no reachable place " + what : "no place " + what + " (p = 0 everywhere)";
+  }
+
   static PlanEvaluation infeasible(PlanKind kind, std::string note) {
     PlanEvaluation e;
     e.kind = kind;
@@ -174,7 +180,7 @@ struct Evaluator {
   // A or B: `a` first (index ia), put it, then `b`, put it.
   PlanEvaluation oneAtATime(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib) {
     const PlaceChoice c1 = choose(a.anyArm.probability, a.anyArm.requiredYaw, *fromRobot);
-    if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name);
+    if (!c1.found) return infeasible(kind, noPlace(a.anyArm.probability, "to grasp " + a.name));
     const PlaceChoice c2 = choose(b.anyArm.probability, b.anyArm.requiredYaw, *fromPutDown);
     if (!c2.found) return infeasible(kind, "no place to grasp " + b.name + " reachable from the put-down pose");
     PlanEvaluation e;
@@ -210,10 +216,11 @@ struct Evaluator {
     const GraspPlaceGrid& gb = b.byArm(secondArm);
     const std::string arms = std::string(toString(firstArm)) + " arm for " + a.name + ", " +
                              std::string(toString(secondArm)) + " arm for " + b.name;
-    if (!c1.found) return infeasible(kind, "no reachable place to grasp " + a.name + " (" + arms + ")");
+    if (!c1.found) return infeasible(kind, noPlace(a.byArm(firstArm).probability, "to grasp " + a.name + " (" + arms + ")"));
     const TravelTimeField from1 = run(Pose2{c1.x, c1.y, c1.yaw}, world.motion);
     const PlaceChoice c2 = choose(gb.probability, gb.requiredYaw, from1);
-    if (!c2.found) return infeasible(kind, "no reachable place to grasp " + b.name + " after " + a.name + " (" + arms + ")");
+    if (!c2.found)
+      return infeasible(kind, noPlace(gb.probability, "to grasp " + b.name + " after " + a.name + " (" + arms + ")"));
     PlanEvaluation e;
     e.kind = kind;
     e.steps.push_back(graspStep(c1, *fromRobot, ia, firstArm));
@@ -263,7 +270,7 @@ struct Evaluator {
   PlanEvaluation both(const BothPlaceGrid& g, double& p12) {
     p12 = 0.0;
     const PlaceChoice c = choose(g.probability, g.requiredYaw, *fromRobot);
-    if (!c.found) return infeasible(PlanKind::E, "no reachable place to grasp both objects at once");
+    if (!c.found) return infeasible(PlanKind::E, noPlace(g.probability, "to grasp both objects at once"));
     const std::size_t i = g.probability.geometry().linearIndex(c.ix, c.iy);
     p12 = c.p;
     PlanStep s = graspStep(c, *fromRobot, 0, Arm::Right);
