@@ -1,14 +1,16 @@
-// arplace evaluate CONFIG [--out DIR] [--jobs N] [--json FILE] [--trials N] [--sweeps LIST] [--quiet]
+// arplace evaluate CONFIG [--out DIR] [--jobs N] [--json FILE] [--trials N] [--sweeps LIST] [--studies LIST] [--quiet]
 // Strategy comparisons in the simulator with statistics (DESIGN.md §6, docs/evaluation.md): the
 // placement study of dissertation 4.5 (ARPLACE, FIXED, INVERSE_REACHABILITY, NEAREST_REACHABLE
 // under growing object and robot uncertainty), written as DIR/summary.json, DIR/report.md,
-// DIR/placement_trials.csv and DIR/placement_<sweep>.png.
+// DIR/placement_trials.csv and DIR/placement_<sweep>.png; and the utility study of 6.3.6
+// (ARPLACE_UTIL against ARPLACE_PROB, expected and realised utility) with its tables and charts.
 #include "commands.hpp"
 
 #include "arplace/error.hpp"
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/placement.hpp"
 #include "arplace/eval/report.hpp"
+#include "arplace/eval/utility_study.hpp"
 #include "arplace/io/atomic_file.hpp"
 
 #include <cstdio>
@@ -27,6 +29,7 @@ struct EvaluateArgs {
   std::string json;
   int trials = 0;
   std::string sweeps;
+  std::string studies;
   bool quiet = false;
 };
 
@@ -41,9 +44,23 @@ int runEvaluate(const EvaluateArgs& args) {
   if (args.trials < 0 || args.trials > 1000000)
     throw InvalidInput("--trials", "", "must be in [1, 1000000], got " + std::to_string(args.trials));
   EvaluationConfig config = loadEvaluationConfig(args.config);
-  PlacementConfig& placement = *config.placement;
-  if (args.trials > 0) placement.trials = args.trials;
-  if (!args.sweeps.empty()) {
+  if (!args.studies.empty()) {
+    bool placementWanted = false, utilityWanted = false;
+    std::stringstream list(args.studies);
+    std::string name;
+    while (std::getline(list, name, ',')) {
+      if (name == "placement") placementWanted = true;
+      else if (name == "utility") utilityWanted = true;
+      else throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected placement, utility)");
+    }
+    if (placementWanted && !config.placement) throw InvalidInput("--studies", "", args.config + " has no placement study");
+    if (utilityWanted && !config.utility) throw InvalidInput("--studies", "", args.config + " has no utility study");
+    if (!placementWanted) config.placement.reset();
+    if (!utilityWanted) config.utility.reset();
+  }
+  if (config.placement && args.trials > 0) config.placement->trials = args.trials;
+  if (config.placement && !args.sweeps.empty()) {
+    PlacementConfig& placement = *config.placement;
     std::vector<SweepLevel> kept;
     std::stringstream list(args.sweeps);
     std::string name;
@@ -59,26 +76,44 @@ int runEvaluate(const EvaluateArgs& args) {
     if (kept.empty()) throw InvalidInput("--sweeps", "", "none of '" + args.sweeps + "' is in " + args.config);
     placement.levels = kept;
   }
+  if (!config.placement && (args.trials > 0 || !args.sweeps.empty()))
+    throw InvalidInput(args.trials > 0 ? "--trials" : "--sweeps", "", "only for the placement study");
   const EvaluationSetup setup = prepareEvaluation(config);
-  const PlacementConfig& p = *setup.config.placement;
-
-  PlacementRunOptions options;
-  options.jobs = args.jobs;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const long perTrial = static_cast<long>(p.strategies.size());
-  if (!args.quiet) {
-    options.progress = [tty, perTrial](long done, long total) {
-      if (!tty && done != total && done % 50 != 0) return;
-      std::fprintf(stderr, "%sevaluate: %ld/%ld trials (%ld episodes)%s", tty ? "\r" : "", done, total, done * perTrial,
-                   tty ? "   " : "\n");
-      std::fflush(stderr);
-    };
+  EvaluationResults all;
+  if (setup.config.placement) {
+    const PlacementConfig& p = *setup.config.placement;
+    PlacementRunOptions options;
+    options.jobs = args.jobs;
+    const long perTrial = static_cast<long>(p.strategies.size());
+    if (!args.quiet) {
+      options.progress = [tty, perTrial](long done, long total) {
+        if (!tty && done != total && done % 50 != 0) return;
+        std::fprintf(stderr, "%sevaluate placement: %ld/%ld trials (%ld episodes)%s", tty ? "\r" : "", done, total,
+                     done * perTrial, tty ? "   " : "\n");
+        std::fflush(stderr);
+      };
+    }
+    all.placement = runPlacementEvaluation(p, setup.resources(), setup.runnerFactory, options);
+    if (!args.quiet && tty) std::fputc('\n', stderr);
   }
-  const PlacementResults results = runPlacementEvaluation(p, setup.resources(), setup.runnerFactory, options);
-  if (!args.quiet && tty) std::fputc('\n', stderr);
-  const EvaluationFiles files = writeEvaluationOutputs(args.out, setup, results);
+  if (setup.config.utility) {
+    UtilityRunOptions options;
+    options.jobs = args.jobs;
+    if (!args.quiet) {
+      options.progress = [tty](long done, long total) {
+        std::fprintf(stderr, "%sevaluate utility: %ld/%ld object poses%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
+        std::fflush(stderr);
+      };
+    }
+    all.utility = runUtilityStudy(*setup.utilityScene, setup.catalog, *setup.config.utility, setup.runnerFactory, options);
+    if (!args.quiet && tty) std::fputc('\n', stderr);
+  }
+  const EvaluationFiles files = writeEvaluationOutputs(args.out, setup, all);
 
-  if (args.json != "-") {
+  if (args.json != "-" && all.placement) {
+    const PlacementConfig& p = *setup.config.placement;
+    const PlacementResults& results = *all.placement;
     std::printf("evaluate %s: %zu levels x %d trials x %zu strategies in %.1f s (%d jobs)\n", args.config.c_str(),
                 p.levels.size(), p.trials, p.strategies.size(), results.wallS, results.jobs);
     std::printf("%-6s %-9s %-9s %-22s %8s %8s %s\n", "sweep", "sigma_obj", "sigma_rob", "strategy", "success", "ci95", "p_vs_arplace");
@@ -89,10 +124,19 @@ int runEvaluate(const EvaluateArgs& args) {
                   c.sweepLevel.sigmaObj, c.sweepLevel.sigmaRob, std::string(toString(c.strategy)).c_str(), c.successes,
                   c.trials, ci, c.vsArplace ? pValueText(c.vsArplace->pValue).c_str() : "-");
     }
-    std::printf("report: %s\nsummary: %s\n", files.report.string().c_str(), files.summary.string().c_str());
   }
+  if (args.json != "-" && all.utility) {
+    std::printf("utility %s: %zu cases, %zu executions in %.1f s\n", args.config.c_str(), all.utility->cases.size(),
+                all.utility->executions.size(), all.utility->wallS);
+    std::printf("%-8s %-9s %-9s %-11s %-11s %-13s %-13s\n", "task", "p PROB", "p UTIL", "t PROB [s]", "t UTIL [s]", "u_real PROB",
+                "u_real UTIL");
+    for (const UtilityTaskSummary& t : all.utility->summary)
+      std::printf("%-8s %-9.3f %-9.3f %-11.1f %-11.1f %-13.1f %-13.1f\n", t.task.c_str(), t.meanPProb, t.meanPUtil, t.meanTProb,
+                  t.meanTUtil, t.realisedProb, t.realisedUtil);
+  }
+  if (args.json != "-") std::printf("report: %s\nsummary: %s\n", files.report.string().c_str(), files.summary.string().c_str());
   if (!args.json.empty()) {
-    const std::string text = placementSummaryJson(setup, results);
+    const std::string text = evaluationSummaryJson(setup, all);
     if (args.json == "-")
       std::fwrite(text.data(), 1, text.size(), stdout);
     else
@@ -112,6 +156,7 @@ Runner addEvaluateCommand(CLI::App& app) {
   sub->add_option("--json", args->json, "also write summary.json here ('-' for stdout)");
   sub->add_option("--trials", args->trials, "override the trials per strategy and level of the config");
   sub->add_option("--sweeps", args->sweeps, "run only these sweeps of the config (comma list of object, robot, both)");
+  sub->add_option("--studies", args->studies, "run only these studies of the config (comma list of placement, utility)");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   return [args] { return runEvaluate(*args); };
 }

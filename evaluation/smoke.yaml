@@ -1,5 +1,5 @@
-# A tiny version of evaluation/placement.yaml that runs in seconds (used by the command-line
-# test): checks the machinery, not the outcome.
+# A tiny version of evaluation/placement.yaml and evaluation/utility.yaml that runs in seconds
+# (used by the command-line test): checks the machinery, not the outcome.
 # Run:  arplace evaluate evaluation/smoke.yaml --out /tmp/arplace-smoke
 version: 1
 seed: 7
@@ -20,3 +20,11 @@ placement:
     robot:  {sigma_rob: [0.10], sigma_obj: 0.05}
     both:   {sigma: [0.10]}
   arplace: {samples: 50, resolution: 0.05}
+utility:                             # a tiny version of evaluation/utility.yaml
+  scene: ../scenes/kitchen.scene.yaml
+  object: cup1
+  objects: {from: [2.92, 1.9], to: [3.32, 1.9], yaw: -1.5708, count: 2}
+  robots:  {from: [1.82, 2.9], to: [4.42, 2.9], yaw: -1.5708, count: 2}
+  tasks: {A: 30, B: 330, C: 2520}
+  w_time: 1.0
+  execute: {stride: 2, repetitions: 1, time_sigma: 0.18}

@@ -5,6 +5,7 @@
 #include "arplace/io/capability_map_file.hpp"
 #include "arplace/io/catalog_yaml.hpp"
 #include "arplace/io/robot_yaml.hpp"
+#include "arplace/io/scene_yaml.hpp"
 #include "arplace/sim/gather.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -344,6 +345,55 @@ PlacementConfig parsePlacement(const Reader& r, const YAML::Node& n) {
   return p;
 }
 
+PoseLine parsePoseLine(const Reader& r, const YAML::Node& n, const std::string& path, PoseLine line) {
+  const MapView m(r, n, path, {"from", "to", "yaw", "count"});
+  auto point = [&](const char* key, double& x, double& y) {
+    const std::string p = m.path(key);
+    const auto s = r.sequence(m.require(key), p);
+    if (s.size() != 2) r.fail(p, "expected [x, y] (2 numbers), got " + std::to_string(s.size()) + " entries", m.require(key));
+    x = r.number(s[0], at(p, 0));
+    y = r.number(s[1], at(p, 1));
+  };
+  point("from", line.x0, line.y0);
+  point("to", line.x1, line.y1);
+  if (auto v = m.get("yaw")) line.yaw = r.number(*v, m.path("yaw"));
+  if (auto v = m.get("count")) line.count = static_cast<int>(r.integer(*v, m.path("count"), 1, 1000));
+  return line;
+}
+
+UtilityStudyConfig parseUtility(const Reader& r, const YAML::Node& n, std::filesystem::path& scene,
+                                const std::filesystem::path& baseDir) {
+  const MapView m(r, n, "utility", {"scene", "object", "objects", "robots", "tasks", "w_time", "execute"});
+  UtilityStudyConfig u;
+  scene = baseDir / r.name(m.require("scene"), m.path("scene"));
+  u.object = r.name(m.require("object"), m.path("object"));
+  if (auto v = m.get("objects")) u.objects = parsePoseLine(r, *v, m.path("objects"), u.objects);
+  if (auto v = m.get("robots")) u.robots = parsePoseLine(r, *v, m.path("robots"), u.robots);
+  if (auto v = m.get("tasks")) {
+    const std::string p = m.path("tasks");
+    if (!v->IsMap() || v->size() == 0) r.fail(p, "expected a map of task names to w_success [s], got " + describe(*v), *v);
+    u.tasks.clear();
+    for (auto it = v->begin(); it != v->end(); ++it) {
+      const std::string name = r.name(it->first, p);
+      if (name == "overall") r.fail(join(p, name), "'overall' is reserved for the aggregate", it->first);
+      for (const UtilityTask& t : u.tasks)
+        if (t.name == name) r.fail(join(p, name), "duplicate field", it->first);
+      u.tasks.push_back({name, r.nonNegative(it->second, join(p, name))});
+    }
+  }
+  if (auto v = m.get("w_time")) u.wTime = r.nonNegative(*v, m.path("w_time"));
+  if (auto v = m.get("execute")) {
+    const MapView e(r, *v, "utility.execute", {"stride", "repetitions", "time_sigma"});
+    if (auto x = e.get("stride")) u.executeStride = static_cast<int>(r.integer(*x, e.path("stride"), 1, 1000));
+    if (auto x = e.get("repetitions")) u.repetitions = static_cast<int>(r.integer(*x, e.path("repetitions"), 0, 10000));
+    if (auto x = e.get("time_sigma")) {
+      u.timeSigma = r.nonNegative(*x, e.path("time_sigma"));
+      if (u.timeSigma > 2.0) r.fail(e.path("time_sigma"), "must be at most 2, got " + describe(*x), *x);
+    }
+  }
+  return u;
+}
+
 }  // namespace
 
 EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
@@ -368,28 +418,29 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
   config.robot = baseDir / r.name(m.require("robot"), "robot");
   config.models = baseDir / r.name(m.require("models"), "models");
   if (auto v = m.get("capability_map")) config.capabilityMap = baseDir / r.name(*v, "capability_map");
-  const std::string object = r.name(m.require("object"), "object");
-  std::string grasp;
-  if (auto v = m.get("grasp")) {
-    grasp = r.name(*v, "grasp");
-    config.graspGiven = true;
-  }
-  const YAML::Node armNode = m.require("arm");
-  const std::optional<Arm> arm = armFromString(r.name(armNode, "arm"));
-  if (!arm) r.fail("arm", "expected right or left, got " + describe(armNode), armNode);
   if (auto v = m.get("runner")) parseRunner(r, *v, config);
-  for (const char* study : {"utility", "two_objects"})
-    if (auto v = m.get(study))
-      r.fail(study, "this study is not implemented yet (issue 7); remove the section", *v);
+  if (auto v = m.get("two_objects"))
+    r.fail("two_objects", "this study is not implemented yet (issue 7); remove the section", *v);
+  if (!m.get("placement") && !m.get("utility"))
+    r.fail("placement", "missing field (give a placement or a utility study, or both)", root);
   if (auto v = m.get("placement")) {
     PlacementConfig p = parsePlacement(r, *v);
     p.seed = seed;
-    p.object = object;
-    p.grasp = grasp;
+    p.object = r.name(m.require("object"), "object");
+    if (auto g = m.get("grasp")) {
+      p.grasp = r.name(*g, "grasp");
+      config.graspGiven = true;
+    }
+    const YAML::Node armNode = m.require("arm");
+    const std::optional<Arm> arm = armFromString(r.name(armNode, "arm"));
+    if (!arm) r.fail("arm", "expected right or left, got " + describe(armNode), armNode);
     p.arm = *arm;
     config.placement = std::move(p);
-  } else {
-    r.fail("placement", "missing field (the placement study is the only one implemented)", root);
+  }
+  if (auto v = m.get("utility")) {
+    UtilityStudyConfig u = parseUtility(r, *v, config.utilityScene, baseDir);
+    u.seed = seed;
+    config.utility = std::move(u);
   }
   return config;
 }
@@ -417,12 +468,47 @@ EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
   setup.config = config;
   const std::string& src = config.source;
   setup.robot = io::loadRobot(config.robot);
-  if (!config.placement) throw InvalidInput(src, "placement", "missing field");
+  setup.catalog = io::loadCatalog(config.models);
+  if (config.runner == EvaluationRunner::Analytic)
+    setup.runnerFactory = analyticRunnerFactory(config.analytic);
+  else
+    setup.runnerFactory = mujocoRunnerFactory(setup.robot, config.mujoco);
+  for (const auto& [grasp, arms] : setup.catalog.models)
+    for (const auto& [side, model] : arms) {
+      std::string about = model.note;
+      if (about.empty()) {
+        about = "learned from " + std::to_string(model.training.experiments) + " experiments (" +
+                std::to_string(model.training.executed) + " executed, " + std::to_string(model.training.poses) +
+                " object poses)";
+        if (model.training.holdoutAccuracy) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, ", hold-out accuracy %.3f", *model.training.holdoutAccuracy);
+          about += buf;
+        }
+      }
+      setup.modelNotes[grasp + "_" + std::string(toString(side))] = about;
+    }
+  if (config.utility) {
+    UtilityStudyConfig& u = *setup.config.utility;
+    u.robotRadius = setup.catalog.robotRadius;
+    setup.utilityScene = io::loadScene(config.utilityScene);
+    if (setup.utilityScene->findObject(u.object) == nullptr)
+      throw InvalidInput(src, "utility.object", "no object '" + u.object + "' in the scene " + config.utilityScene.string());
+    for (Arm a : setup.utilityScene->task.arms)
+      if (setup.robot.arm(a) == nullptr)
+        throw InvalidInput(src, "utility.scene", "the scene's task uses the " + std::string(toString(a)) + " arm, which " +
+                                                     config.robot.string() + " lacks");
+    const std::string problem = validateUtilityStudyConfig(u);
+    if (!problem.empty()) {
+      const std::size_t colon = problem.find(": ");
+      throw InvalidInput(src, "utility." + problem.substr(0, colon), colon == std::string::npos ? problem : problem.substr(colon + 2));
+    }
+  }
+  if (!config.placement) return setup;
   PlacementConfig& p = *setup.config.placement;
   const ArmDescription* arm = setup.robot.arm(p.arm);
   if (arm == nullptr)
     throw InvalidInput(src, "arm", "the robot " + config.robot.string() + " has no " + std::string(toString(p.arm)) + " arm");
-  setup.catalog = io::loadCatalog(config.models);
   const std::vector<std::string>& grasps = setup.catalog.graspsOf(p.object);
   if (grasps.empty())
     throw InvalidInput(src, "object", "type '" + p.object + "' unknown to the model catalog " + (config.models / "catalog.yaml").string());
@@ -438,22 +524,6 @@ EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
     throw InvalidInput(src, "object", "the simulator has no object '" + p.object + "' with grasp '" + p.grasp + "'");
   p.robotRadius = setup.robot.baseRadius;
   p.tableHeight = config.mujoco.tableHeight;
-  for (const auto& [grasp, arms] : setup.catalog.models)
-    if (grasp == p.grasp)
-      for (const auto& [side, model] : arms) {
-        std::string about = model.note;
-        if (about.empty()) {
-          about = "learned from " + std::to_string(model.training.experiments) + " experiments (" +
-                  std::to_string(model.training.executed) + " executed, " + std::to_string(model.training.poses) +
-                  " object poses)";
-          if (model.training.holdoutAccuracy) {
-            char buf[64];
-            std::snprintf(buf, sizeof buf, ", hold-out accuracy %.3f", *model.training.holdoutAccuracy);
-            about += buf;
-          }
-        }
-        setup.modelNotes[grasp + "_" + std::string(toString(side))] = about;
-      }
   const bool needsMap = std::any_of(p.strategies.begin(), p.strategies.end(), [](PlacementStrategy s) {
     return s == PlacementStrategy::InverseReachability || s == PlacementStrategy::NearestReachable;
   });
@@ -477,10 +547,6 @@ EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
     if (colon == std::string::npos) throw InvalidInput(src, "placement", problem);
     throw InvalidInput(src, "placement." + problem.substr(0, colon), problem.substr(colon + 2));
   }
-  if (config.runner == EvaluationRunner::Analytic)
-    setup.runnerFactory = analyticRunnerFactory(config.analytic);
-  else
-    setup.runnerFactory = mujocoRunnerFactory(setup.robot, config.mujoco);
   return setup;
 }
 

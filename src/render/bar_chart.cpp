@@ -74,9 +74,10 @@ void text(cairo_t* cr, const std::string& s, double x, double y, double size, do
   cairo_show_text(cr, s.c_str());
 }
 
-std::string tickLabel(double v) {
+std::string tickLabel(double v, double step) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2g", std::fabs(v) < 1e-12 ? 0.0 : v);
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::fabs(v) < 1e-9 * step ? 0.0 : v);
   return buf;
 }
 
@@ -118,10 +119,12 @@ std::string renderBarChartPng(const BarChart& chart, int width, int height) {
 
   // Grid lines and y ticks.
   const double span = chart.yMax - chart.yMin;
-  double step = span;
-  for (double s : {0.01, 0.02, 0.05, 0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0})
-    if (span / s <= 10.0) {
-      step = s;
+  // 1, 2 or 5 times a power of ten, at most 10 intervals.
+  const double decade = std::pow(10.0, std::floor(std::log10(span / 10.0)));
+  double step = 10.0 * decade;
+  for (double m : {1.0, 2.0, 5.0})
+    if (span / (m * decade) <= 10.0 + 1e-9) {
+      step = m * decade;
       break;
     }
   cairo_set_line_width(cr, 1.0);
@@ -132,7 +135,7 @@ std::string renderBarChartPng(const BarChart& chart, int width, int height) {
     cairo_line_to(cr, l.left + l.width, y);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, tickLabel(v), l.left - 8.0, y + 4.0, 12.0, 1.0);
+    text(cr, tickLabel(v, step), l.left - 8.0, y + 4.0, 12.0, 1.0);
   }
 
   // Bars and error bars.

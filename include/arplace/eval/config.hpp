@@ -2,12 +2,14 @@
 /// @file config.hpp
 /// Evaluation configurations (`evaluation/*.yaml`, DESIGN.md §6, docs/evaluation.md): the robot
 /// file, the model directory, the capability map, the object, grasp and arm, the episode runner,
-/// the seed, and one section per study (`placement`, dissertation 4.5). Strict like the gather
+/// the seed, and one section per study (`placement`, dissertation 4.5; `utility`, 6.3.6). Strict like the gather
 /// configs: unknown or duplicate fields, wrong types, non-finite numbers and inconsistent values
 /// are errors whose message names the file, the dotted field path, the value, line and column.
 /// `prepareEvaluation` loads what the config names and checks that it fits together.
 
 #include "arplace/eval/placement.hpp"
+#include "arplace/eval/utility_study.hpp"
+#include "arplace/place/scene.hpp"
 #include "arplace/place/catalog.hpp"
 #include "arplace/robot/robot.hpp"
 #include "arplace/sim/analytic_runner.hpp"
@@ -38,6 +40,10 @@ struct EvaluationConfig {
   /// The placement study; seed, object, grasp and arm come from the top level. robotRadius and
   /// tableHeight are filled by prepareEvaluation from the robot file and the runner.
   std::optional<PlacementConfig> placement;
+  /// The utility study (dissertation 6.3.6) on `utilityScene`; robotRadius is filled by
+  /// prepareEvaluation from the model catalog.
+  std::optional<UtilityStudyConfig> utility;
+  std::filesystem::path utilityScene;  ///< resolved
 };
 
 /// Parses a configuration; relative paths are resolved against `baseDir`.
@@ -54,6 +60,7 @@ struct EvaluationSetup {
   RobotDescription robot;
   ModelCatalog catalog;
   std::optional<CapabilityMap> map;
+  std::optional<Scene> utilityScene;  ///< loaded when the config has a utility study
   EpisodeRunnerFactory runnerFactory;
   /// Per model of the config's grasp ("side_right"): its `note` (e.g. "SYNTHETIC, not learned: ..."),
   /// or for a model without a note its training counts and hold-out accuracy.

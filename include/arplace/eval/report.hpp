@@ -1,13 +1,18 @@
 #pragma once
 /// @file report.hpp
 /// What `arplace evaluate CONFIG --out DIR` writes (DESIGN.md §6, docs/evaluation.md):
-/// DIR/summary.json, DIR/report.md, DIR/placement_trials.csv and one bar chart per sweep like
-/// dissertation Fig. 4.30 (DIR/placement_<sweep>.png).
+/// DIR/summary.json, DIR/report.md; for the placement study DIR/placement_trials.csv and one bar
+/// chart per sweep like dissertation Fig. 4.30 (DIR/placement_<sweep>.png); for the utility study
+/// DIR/utility_cases.csv, DIR/utility_executions.csv and the charts of Fig. 6.21
+/// (DIR/utility_probability.png, DIR/utility_time.png) and of the realised utility
+/// (DIR/utility_realised.png).
 
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/placement.hpp"
+#include "arplace/eval/utility_study.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,11 +36,34 @@ std::string placementTrialsCsv(const PlacementConfig& config, const PlacementRes
 std::string placementReportMarkdown(const EvaluationSetup& setup, const PlacementResults& results,
                                     const std::vector<std::string>& pictures);
 
+/// The results of the studies that ran.
+struct EvaluationResults {
+  std::optional<PlacementResults> placement;
+  std::optional<UtilityStudyResults> utility;
+};
+
+/// summary.json of every study that ran (placementSummaryJson's fields; "placement" or "utility"
+/// empty when that study did not run). "utility" has one row per task and one "overall":
+/// {"task", "w_success" (null overall), "w_time", "cases", "mean_p_prob", "mean_p_util",
+/// "sd_p_prob", "sd_p_util", "mean_t_prob", "mean_t_util", "sd_t_prob", "sd_t_util",
+/// "mean_u_prob", "mean_u_util", "expected_increase", "suboptimal", "executions",
+/// "realised_u_prob", "realised_u_util", "realised_increase", "success_prob", "success_util",
+/// "realised_t_prob", "realised_t_util"}; increases are (util - prob) / |prob| of the mean utilities,
+/// for "overall" the mean of the tasks' increases (as 6.3.6 averages); NaN is null.
+std::string evaluationSummaryJson(const EvaluationSetup& setup, const EvaluationResults& results);
+
+/// The utility section of the report: the table of Fig. 6.20 beside the dissertation's numbers,
+/// the realised utilities of the executions beside its +16.9%, +2.8%, 0%.
+std::string utilityReportMarkdown(const EvaluationSetup& setup, const UtilityStudyResults& results,
+                                  const std::vector<std::string>& pictures);
+
 /// Files written by writeEvaluationOutputs.
 struct EvaluationFiles {
   std::filesystem::path summary;
   std::filesystem::path report;
-  std::filesystem::path trials;
+  std::filesystem::path trials;           ///< placement_trials.csv (empty without the placement study)
+  std::filesystem::path utilityCases;     ///< utility_cases.csv (empty without the utility study)
+  std::filesystem::path utilityExecutions;
   std::vector<std::filesystem::path> pictures;
 };
 
@@ -43,5 +71,8 @@ struct EvaluationFiles {
 /// @throws arplace::Error naming the path when a file cannot be written
 EvaluationFiles writeEvaluationOutputs(const std::filesystem::path& dir, const EvaluationSetup& setup,
                                        const PlacementResults& results);
+/// The same for every study that ran.
+EvaluationFiles writeEvaluationOutputs(const std::filesystem::path& dir, const EvaluationSetup& setup,
+                                       const EvaluationResults& results);
 
 }  // namespace arplace

@@ -123,10 +123,73 @@ TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   const std::string noSweeps = replaced(replaced(kGood, "    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}\n", ""),
                                         "    both: {sigma: 0.2}\n", "");
   EXPECT_NE(errorOf(noSweeps).find("placement.sweeps"), std::string::npos) << errorOf(noSweeps);
-  EXPECT_NE(errorOf(kGood + "utility: {}\n").find("eval.yaml: utility: this study is not implemented yet"), std::string::npos);
+  EXPECT_NE(errorOf(kGood + "two_objects: {}\n").find("eval.yaml: two_objects: this study is not implemented yet"),
+            std::string::npos);
   EXPECT_NE(errorOf("[1, 2").find("eval.yaml: not valid YAML"), std::string::npos);
   EXPECT_NE(errorOf("").find("eval.yaml: empty configuration"), std::string::npos);
   EXPECT_THROW(loadEvaluationConfig(kEvaluationDir / "does_not_exist.yaml"), InvalidInput);
+}
+
+const std::string kUtility = R"(version: 1
+seed: 9
+robot: ../robots/b21r.yaml
+models: ../models
+runner: analytic
+utility:
+  scene: ../scenes/kitchen.scene.yaml
+  object: cup1
+  objects: {from: [2.92, 1.9], to: [3.32, 1.9], yaw: -1.5708, count: 3}
+  robots: {from: [1.82, 2.9], to: [4.42, 2.9], count: 2}
+  tasks: {A: 30, B: 330}
+  w_time: 0.5
+  execute: {stride: 2, repetitions: 1, time_sigma: 0.1}
+)";
+
+TEST(EvaluationConfig, ParsesAUtilityStudyWithoutPlacementFields) {
+  const EvaluationConfig c = parse(kUtility);
+  EXPECT_FALSE(c.placement.has_value());
+  ASSERT_TRUE(c.utility.has_value());
+  const UtilityStudyConfig& u = *c.utility;
+  EXPECT_EQ(c.utilityScene, kEvaluationDir / "../scenes/kitchen.scene.yaml");
+  EXPECT_EQ(u.seed, 9u);
+  EXPECT_EQ(u.object, "cup1");
+  EXPECT_EQ(u.objects.count, 3);
+  EXPECT_DOUBLE_EQ(u.objects.x1, 3.32);
+  EXPECT_DOUBLE_EQ(u.objects.yaw, -1.5708);
+  EXPECT_DOUBLE_EQ(u.robots.y0, 2.9);
+  ASSERT_EQ(u.tasks.size(), 2u);
+  EXPECT_EQ(u.tasks[1].name, "B");
+  EXPECT_DOUBLE_EQ(u.tasks[1].wSuccess, 330.0);
+  EXPECT_DOUBLE_EQ(u.wTime, 0.5);
+  EXPECT_EQ(u.executeStride, 2);
+  EXPECT_EQ(u.repetitions, 1);
+  EXPECT_DOUBLE_EQ(u.timeSigma, 0.1);
+  const EvaluationSetup s = prepareEvaluation(c);
+  ASSERT_TRUE(s.utilityScene.has_value());
+  EXPECT_DOUBLE_EQ(s.config.utility->robotRadius, s.catalog.robotRadius);
+
+  const EvaluationConfig shipped = loadEvaluationConfig(kEvaluationDir / "utility.yaml");
+  ASSERT_TRUE(shipped.utility.has_value());
+  EXPECT_EQ(shipped.utility->objects.count, 21);  // 6.3.6: 21 x 21 x 3
+  EXPECT_EQ(shipped.utility->robots.count, 21);
+  EXPECT_EQ(shipped.utility->tasks.size(), 3u);
+  EXPECT_EQ(shipped.utility->repetitions, 6);
+  EXPECT_NO_THROW(prepareEvaluation(shipped));
+
+  const std::string message = errorOf(replaced(kUtility, "tasks: {A: 30, B: 330}", "tasks: {A: 30, overall: 5}"));
+  EXPECT_NE(message.find("eval.yaml: utility.tasks.overall: 'overall' is reserved"), std::string::npos) << message;
+  EXPECT_NE(errorOf(replaced(kUtility, "count: 3", "count: 0")).find("eval.yaml: utility.objects.count: must be an integer in [1, 1000]"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced(kUtility, "  scene: ../scenes/kitchen.scene.yaml\n", "")).find("eval.yaml: utility.scene: missing field"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced(kUtility, "from: [1.82, 2.9]", "from: [1.82]")).find("eval.yaml: utility.robots.from: expected [x, y]"),
+            std::string::npos);
+  try {
+    prepareEvaluation(parse(replaced(kUtility, "object: cup1", "object: mug")));
+    ADD_FAILURE() << "expected an error";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("eval.yaml: utility.object: no object 'mug'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EvaluationConfig, PrepareChecksThatThePiecesFit) {

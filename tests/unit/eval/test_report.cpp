@@ -123,5 +123,60 @@ TEST(EvaluationOutputs, WritesSummaryReportTrialsAndOneChartPerSweep) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SummaryJson, UtilityRowsPerTaskAndOverall) {
+  const std::string config = R"(version: 1
+seed: 2
+robot: ../robots/b21r.yaml
+models: ../models
+runner: analytic
+utility:
+  scene: ../scenes/kitchen.scene.yaml
+  object: cup1
+  objects: {from: [2.92, 1.9], to: [3.32, 1.9], yaw: -1.5708, count: 2}
+  robots: {from: [1.82, 2.9], to: [4.42, 2.9], yaw: -1.5708, count: 2}
+  tasks: {A: 30, C: 2520}
+  execute: {stride: 1, repetitions: 1}
+)";
+  const EvaluationSetup setup = prepareEvaluation(parseEvaluationConfig(config, "u.yaml", kSource / "evaluation"));
+  EvaluationResults all;
+  all.utility = runUtilityStudy(*setup.utilityScene, setup.catalog, *setup.config.utility, setup.runnerFactory);
+  const nlohmann::json j = nlohmann::json::parse(evaluationSummaryJson(setup, all));
+  EXPECT_TRUE(j.at("placement").empty());
+  const nlohmann::json& rows = j.at("utility");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].at("task"), "A");
+  EXPECT_EQ(rows[1].at("w_success"), 2520.0);
+  EXPECT_EQ(rows[2].at("task"), "overall");
+  EXPECT_TRUE(rows[2].at("w_success").is_null());
+  for (const nlohmann::json& r : rows) {
+    for (const char* f : {"cases", "mean_p_prob", "mean_p_util", "sd_p_prob", "mean_t_prob", "mean_t_util", "mean_u_prob",
+                          "mean_u_util", "expected_increase", "suboptimal", "executions", "realised_u_prob", "realised_u_util",
+                          "realised_increase", "success_prob", "success_util"})
+      EXPECT_TRUE(r.contains(f)) << f;
+    EXPECT_GE(r.at("mean_p_prob").get<double>(), r.at("mean_p_util").get<double>() - 1e-9);
+  }
+  EXPECT_EQ(rows[0].at("cases"), 4);
+  EXPECT_EQ(rows[0].at("executions"), 4);
+  // "overall" increases are the mean of the tasks' (as 6.3.6 averages).
+  if (!rows[0].at("expected_increase").is_null() && !rows[1].at("expected_increase").is_null()) {
+    EXPECT_NEAR(rows[2].at("expected_increase").get<double>(),
+                0.5 * (rows[0].at("expected_increase").get<double>() + rows[1].at("expected_increase").get<double>()), 1e-12);
+  }
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("arplace_eval_utility_" + std::to_string(::getpid()));
+  const EvaluationFiles files = writeEvaluationOutputs(dir, setup, all);
+  EXPECT_TRUE(files.trials.empty());
+  EXPECT_TRUE(std::filesystem::exists(files.utilityCases));
+  EXPECT_TRUE(std::filesystem::exists(files.utilityExecutions));
+  ASSERT_EQ(files.pictures.size(), 3u);
+  EXPECT_EQ(files.pictures[0].filename(), "utility_probability.png");
+  EXPECT_EQ(files.pictures[2].filename(), "utility_realised.png");
+  std::stringstream md;
+  md << std::ifstream(files.report).rdbuf();
+  EXPECT_NE(md.str().find("Fig. 6.20"), std::string::npos);
+  EXPECT_NE(md.str().find("+16.9%"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace arplace
