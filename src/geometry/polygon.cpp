@@ -68,7 +68,54 @@ bool edgesConflict(std::span<const Vector2> polygon, std::size_t i, std::size_t 
   return segmentsTouch(a, b, c, d);
 }
 
+// Margin of isClearlyStarShaped, relative to D = the largest distance of a vertex from the centre:
+// the sine of every wedge angle, the distance of the centre from every edge's line and every edge's
+// length exceed it. Non-adjacent edges are then at least about kStarMargin^2 D apart, some 10^3
+// times more than the round-off of the orientation signs that isSimplePolygon computes.
+constexpr double kStarMargin = 1e-3;
+// D^2 outside this range takes the general test (products of squares must neither overflow nor
+// underflow).
+constexpr double kMinScale2 = 1e-100, kMaxScale2 = 1e100;
+
 }  // namespace
+
+bool isClearlyStarShaped(std::span<const Vector2> polygon) {
+  const std::size_t n = polygon.size();
+  if (n < 3) return false;
+  Vector2 centre = Vector2::Zero();
+  for (const Vector2& p : polygon) centre += p;
+  centre /= static_cast<double>(n);
+  double d2 = 0.0;
+  for (const Vector2& p : polygon) d2 = std::max(d2, (p - centre).squaredNorm());
+  if (!(d2 >= kMinScale2 && d2 <= kMaxScale2)) return false;  // also NaN and infinity
+  constexpr double k2 = kStarMargin * kStarMargin;
+  const double minEdge2 = k2 * d2;
+  // Seen from the centre, each edge spans a wedge of angle in (0, pi) (the fan triangle centre,
+  // v_i, v_i+1 turns the same way for every i). The wedges tile the plane once exactly when the
+  // direction to the vertices passes a fixed direction once: counted as the steps from y < 0 to
+  // y >= 0 for counter-clockwise turning, on the mirror image (y -> -y) for clockwise. Edges in
+  // different wedges then meet only at shared vertices: the polygon is simple.
+  double turn = 0.0;
+  int windings = 0;
+  Vector2 a = polygon[0] - centre;
+  double a2 = a.squaredNorm();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector2 b = polygon[i + 1 == n ? 0 : i + 1] - centre;
+    const double b2 = b.squaredNorm();
+    const Vector2 e = b - a;
+    const double e2 = e.squaredNorm();
+    const double c = cross(a, b);
+    const double c2 = c * c;
+    // The wedge angle's sine, the edge's length, the centre's distance from the edge's line (c / |e|).
+    if (!(c2 > k2 * a2 * b2 && e2 > minEdge2 && c2 > k2 * d2 * e2)) return false;
+    if (turn == 0.0) turn = c > 0.0 ? 1.0 : -1.0;
+    if ((c > 0.0) != (turn > 0.0)) return false;
+    if (turn * a.y() < 0.0 && turn * b.y() >= 0.0) ++windings;
+    a = b;
+    a2 = b2;
+  }
+  return windings == 1;
+}
 
 bool isSimplePolygon(std::span<const Vector2> polygon) {
   const std::size_t n = polygon.size();
@@ -78,6 +125,7 @@ bool isSimplePolygon(std::span<const Vector2> polygon) {
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
     if (p == polygon[(i + 1) % n]) return false;  // degenerate edge
   }
+  if (isClearlyStarShaped(polygon)) return true;
   constexpr std::size_t kSweepMax = 64;
   if (n > kSweepMax) {
     for (std::size_t i = 0; i < n; ++i)
@@ -86,21 +134,43 @@ bool isSimplePolygon(std::span<const Vector2> polygon) {
     return true;
   }
   // Sweep along x: edges sorted by their smallest x; an edge is only tested against the edges that
-  // start before it ends. A boundary's edge overlaps a handful of others in x, not all n.
-  std::size_t order[kSweepMax];
-  double minX[kSweepMax], maxX[kSweepMax];
+  // start before it ends. A boundary's edge overlaps a handful of others in x, not all n. The same
+  // predicates as edgesConflict, on bounding boxes computed once per edge: edges sorted by minX
+  // and overlapping in x only need the y test of the boxes.
+  struct Edge {
+    double minX, maxX, minY, maxY;
+    std::size_t index;
+  };
+  Edge edges[kSweepMax];
   for (std::size_t i = 0; i < n; ++i) {
-    const double x0 = polygon[i].x(), x1 = polygon[(i + 1) % n].x();
-    minX[i] = std::min(x0, x1);
-    maxX[i] = std::max(x0, x1);
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[i + 1 == n ? 0 : i + 1];
+    const Edge e{std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.y(), b.y()), i};
     std::size_t k = i;
-    for (; k > 0 && minX[order[k - 1]] > minX[i]; --k) order[k] = order[k - 1];
-    order[k] = i;
+    for (; k > 0 && edges[k - 1].minX > e.minX; --k) edges[k] = edges[k - 1];
+    edges[k] = e;
   }
-  for (std::size_t a = 0; a < n; ++a) {
-    const std::size_t i = order[a];
-    for (std::size_t b = a + 1; b < n && minX[order[b]] <= maxX[i]; ++b)
-      if (edgesConflict(polygon, i, order[b])) return false;
+  for (std::size_t s = 0; s < n; ++s) {
+    const Edge& ei = edges[s];
+    const std::size_t i = ei.index, iNext = i + 1 == n ? 0 : i + 1;
+    const Vector2& a = polygon[i];
+    const Vector2& b = polygon[iNext];
+    for (std::size_t t = s + 1; t < n && edges[t].minX <= ei.maxX; ++t) {
+      const Edge& ej = edges[t];
+      if (ej.maxY < ei.minY || ej.minY > ei.maxY) continue;
+      const std::size_t j = ej.index, jNext = j + 1 == n ? 0 : j + 1;
+      const Vector2& c = polygon[j];
+      const Vector2& d = polygon[jNext];
+      const bool jFollows = j == iNext, iFollows = i == jNext;
+      if (jFollows || iFollows) {
+        const Vector2& shared = jFollows ? b : a;
+        const Vector2& other1 = jFollows ? a : b;
+        const Vector2& other2 = jFollows ? d : c;
+        if (orientation(other1, shared, other2) == 0 && (other1 - shared).dot(other2 - shared) > 0.0) return false;
+        continue;
+      }
+      if (segmentsTouch(a, b, c, d)) return false;
+    }
   }
   return true;
 }

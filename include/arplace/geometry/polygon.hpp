@@ -19,6 +19,17 @@ double signedArea(std::span<const Vector2> polygon);
 /// vertex, and there are at least three vertices. O(n^2); the models have 20 vertices.
 bool isSimplePolygon(std::span<const Vector2> polygon);
 
+/// O(n) sufficient test for simplicity, the fast path of isSimplePolygon(): true when the polygon is
+/// star-shaped with respect to the mean c of its vertices, in either orientation: every fan
+/// triangle (c, v_i, v_i+1) turns the same way and the vertices go around c exactly once. Every
+/// strictly convex polygon qualifies, and so do the models' boundaries. Margins keep the decision
+/// far from round-off: with D the largest |v_i - c|, every wedge angle's sine, every edge's length
+/// and c's distance from every edge's line exceed 1e-3 (times D for the lengths), and
+/// 1e-50 <= D <= 1e50. A true result implies isSimplePolygon() is true; false only means "not
+/// clearly star-shaped" (nearly degenerate, star-shaped about another point, self-intersecting,
+/// a star polygon that winds twice, non-finite vertices).
+bool isClearlyStarShaped(std::span<const Vector2> polygon);
+
 /// Even-odd point-in-polygon test. Points exactly on an edge may go either way.
 bool containsPoint(std::span<const Vector2> polygon, const Vector2& p);
 

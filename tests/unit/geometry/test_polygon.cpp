@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 namespace arplace {
 namespace {
@@ -257,6 +259,131 @@ TEST(PolygonSweep, AgreesWithEveryPairTestingOnRandomPolygons) {
   }
   EXPECT_GT(simple, 500);
   EXPECT_GT(nonSimple, 500);
+}
+
+TEST(IsClearlyStarShaped, KnownCases) {
+  EXPECT_TRUE(isClearlyStarShaped(kUnitSquare));
+  EXPECT_TRUE(isClearlyStarShaped(reversed(kUnitSquare)));  // clockwise qualifies too
+  EXPECT_TRUE(isClearlyStarShaped(Polygon{{0, 0}, {4, 0}, {0, 3}}));
+  EXPECT_TRUE(isClearlyStarShaped(regularPolygon(0.3, 20)));
+  // A concave five-pointed star outline (10 vertices) is star-shaped about its centre.
+  Polygon outline;
+  for (int i = 0; i < 10; ++i) {
+    const double r = i % 2 == 0 ? 1.0 : 0.4, a = kPi * i / 5;
+    outline.emplace_back(3.0 + r * std::cos(a), -2.0 + r * std::sin(a));
+  }
+  EXPECT_TRUE(isClearlyStarShaped(outline));
+  EXPECT_TRUE(isSimplePolygon(outline));
+  // The L shape's vertex mean (1, 1) is one of its vertices: the general test decides.
+  EXPECT_FALSE(isClearlyStarShaped(kLShape));
+  EXPECT_TRUE(isSimplePolygon(kLShape));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1, 1}, {1, 0}, {0, 1}}));  // bow tie
+  // The pentagram {5/2} turns the same way about its centre everywhere but goes around twice.
+  Polygon star;
+  for (int i = 0; i < 5; ++i) star.emplace_back(std::cos(4.0 * kPi * i / 5), std::sin(4.0 * kPi * i / 5));
+  EXPECT_FALSE(isClearlyStarShaped(star));
+  EXPECT_FALSE(isSimplePolygon(star));
+  // A straight vertex is fine for the fan around the centre.
+  const Polygon straight{{0, 0}, {0.5, 0}, {1, 0}, {1, 1}, {0, 1}};
+  EXPECT_TRUE(isClearlyStarShaped(straight));
+  EXPECT_TRUE(isSimplePolygon(straight));
+  // A fold-back is neither.
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {2, 0}, {1, 0}, {1, 1}}));
+  EXPECT_FALSE(isSimplePolygon(Polygon{{0, 0}, {2, 0}, {1, 0}, {1, 1}}));
+  // A tiny edge is below the margin.
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1, 0}, {1, 1}, {1 - 1e-9, 1 + 1e-9}, {0, 1}}));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{}));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1, 0}}));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1, 0}, {1, std::numeric_limits<double>::quiet_NaN()}}));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1, 0}, {1, std::numeric_limits<double>::infinity()}}));
+  EXPECT_FALSE(isClearlyStarShaped(Polygon{{0, 0}, {1e-60, 0}, {0, 1e-60}}));  // outside the scale range
+}
+
+// Random polygons of every kind for the fast path: convex ones (either orientation, any scale and
+// offset, some with nearly straight vertices or tiny edges), stars that wind k times, star-shaped
+// concave ones, and lattice polygons full of touching and collinear edges.
+Polygon randomTestPolygon(std::mt19937_64& rng, int kind) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 3 + static_cast<int>(rng() % 30);
+  Polygon p;
+  switch (kind) {
+    case 0: {  // convex: sorted angles on an ellipse, scaled and moved
+      std::vector<double> angles;
+      for (int i = 0; i < n; ++i) angles.push_back(2.0 * kPi * u(rng));
+      std::sort(angles.begin(), angles.end());
+      const double scale = std::pow(10.0, -3.0 + 6.0 * u(rng));
+      const double ox = (u(rng) - 0.5) * 2e2 * scale, oy = (u(rng) - 0.5) * scale;
+      const double ax = 0.2 + u(rng), ay = 0.2 + u(rng);
+      for (const double a : angles) p.emplace_back(ox + scale * ax * std::cos(a), oy + scale * ay * std::sin(a));
+      break;
+    }
+    case 1: {  // convex with a midpoint inserted on an edge (a straight or almost straight vertex)
+      p = regularPolygon(1.0, std::max(3, n / 2));
+      const std::size_t at = rng() % p.size();
+      const Vector2 a = p[at], b = p[(at + 1) % p.size()];
+      const double bend = (rng() % 2 == 0 ? 0.0 : 1e-7) * (u(rng) - 0.5);
+      p.insert(p.begin() + static_cast<std::ptrdiff_t>(at + 1),
+               0.5 * (a + b) + bend * Vector2(-(b - a).y(), (b - a).x()));
+      break;
+    }
+    case 2: {  // convex with a tiny edge
+      p = regularPolygon(1.0, std::max(3, n / 2));
+      const std::size_t at = rng() % p.size();
+      const Vector2 next = p[(at + 1) % p.size()];
+      const double len = std::pow(10.0, -12.0 + 8.0 * u(rng));
+      p.insert(p.begin() + static_cast<std::ptrdiff_t>(at + 1), p[at] + len * (next - p[at]).normalized());
+      break;
+    }
+    case 3: {  // a star {n/k} that winds k times (every turn the same way)
+      const int k = 1 + static_cast<int>(rng() % 3);
+      const int m = 2 * k + 1 + static_cast<int>(rng() % 9);
+      for (int i = 0; i < m; ++i) p.emplace_back(std::cos(2.0 * kPi * k * i / m), std::sin(2.0 * kPi * k * i / m));
+      break;
+    }
+    case 4: {  // star-shaped, usually concave
+      for (int i = 0; i < n; ++i) {
+        const double a = 2.0 * kPi * i / n + 0.3 * (u(rng) - 0.5);
+        const double r = 0.4 + 0.6 * u(rng);
+        p.emplace_back(r * std::cos(a), r * std::sin(a));
+      }
+      break;
+    }
+    default:  // lattice: touching, collinear and crossing edges
+      for (int i = 0; i < n; ++i) p.emplace_back(static_cast<double>(rng() % 5), static_cast<double>(rng() % 5));
+  }
+  if (rng() % 2 == 0) std::reverse(p.begin(), p.end());
+  return p;
+}
+
+TEST(IsClearlyStarShaped, ImpliesSimpleAndTheFastPathAgreesWithEveryPairTesting) {
+  std::mt19937_64 rng(2026);
+  int fast = 0, slowSimple = 0, nonSimple = 0;
+  for (int trial = 0; trial < 12000; ++trial) {
+    const Polygon p = randomTestPolygon(rng, trial % 6);
+    const bool expected = isSimpleBruteForce(p);
+    const bool star = isClearlyStarShaped(p);
+    if (star) {
+      ASSERT_TRUE(expected) << "trial " << trial;
+      EXPECT_GT(std::abs(signedArea(p)), 0.0) << "trial " << trial;
+    }
+    ASSERT_EQ(isSimplePolygon(p), expected) << "trial " << trial << " n " << p.size();
+    if (star) ++fast;
+    else if (expected) ++slowSimple;
+    else ++nonSimple;
+  }
+  // Every path is exercised: star-shaped ones take the fast path, the rest the sweep.
+  EXPECT_GT(fast, 2000);
+  EXPECT_GT(slowSimple, 1000);
+  EXPECT_GT(nonSimple, 2000);
+}
+
+TEST(IsClearlyStarShaped, AlmostEveryRandomConvexPolygonTakesTheFastPath) {
+  // Sorted angles on an ellipse give a convex polygon; it fails the margins only with a very short
+  // edge or a sliver whose vertex mean lies close to an edge, both rare at these sizes.
+  std::mt19937_64 rng(7);
+  int taken = 0;
+  for (int trial = 0; trial < 1000; ++trial) taken += isClearlyStarShaped(randomTestPolygon(rng, 0)) ? 1 : 0;
+  EXPECT_GT(taken, 900);
 }
 
 }  // namespace
