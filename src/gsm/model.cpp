@@ -13,12 +13,22 @@ namespace {
 
 // Inside-or-on-border test of p = (x, y) against a polygon given as rows {x, y}. Points within
 // 1e-12 (feature units) of an edge count as inside, so box domains include their borders (psi = pi
-// lies on the top edge of a [-pi, pi] box). No allocation.
+// lies on the top edge of a [-pi, pi] box). No allocation. The even-odd crossing test runs first:
+// inside by it is inside either way, and only a point it puts outside pays for the distances.
 bool polygonContains(const std::vector<std::vector<double>>& poly, double x, double y) {
   const std::size_t n = poly.size();
   if (n < 3) return false;
-  constexpr double kEdgeTolerance = 1e-12;
   bool inside = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double ax = poly[i][0], ay = poly[i][1];
+    const double bx = poly[j][0], by = poly[j][1];
+    if ((ay <= y) != (by <= y)) {
+      const double xc = ax + (y - ay) * (bx - ax) / (by - ay);
+      if (x < xc) inside = !inside;
+    }
+  }
+  if (inside) return true;
+  constexpr double kEdgeTolerance = 1e-12;
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const double ax = poly[i][0], ay = poly[i][1];
     const double bx = poly[j][0], by = poly[j][1];
@@ -29,12 +39,8 @@ bool polygonContains(const std::vector<std::vector<double>>& poly, double x, dou
     t = std::clamp(t, 0.0, 1.0);
     const double dx = ax + t * ex - x, dy = ay + t * ey - y;
     if (dx * dx + dy * dy <= kEdgeTolerance * kEdgeTolerance) return true;
-    if ((ay <= y) != (by <= y)) {
-      const double xc = ax + (y - ay) * (bx - ax) / (by - ay);
-      if (x < xc) inside = !inside;
-    }
   }
-  return inside;
+  return false;
 }
 
 std::string indexed(std::string_view base, std::size_t i) {
@@ -95,19 +101,27 @@ bool GeneralizedSuccessModel::reconstruct(double dxObj, double dpsiObj, Polygon&
   if (ws.weights.size() != k) ws.weights.resize(k);
   if (ws.landmarks.size() != rows) ws.landmarks.resize(rows);
 
-  // Explicit loops: the sizes are tiny (k <= 2L, M <= 6) and this guarantees no temporaries.
+  // Explicit loops: the sizes are tiny (k <= 2L, M <= 6) and this guarantees no temporaries. Every
+  // sum keeps its order (b_j from c = 0 up, h_r = mean_r + modes_r0 b_0 + modes_r1 b_1 + ...), so
+  // the result is the same to the bit; the landmark sum runs mode by mode down the contiguous
+  // columns of `modes`, which vectorises over r.
+  const double* mono = ws.monomials.data();
+  double* weights = ws.weights.data();
   for (Eigen::Index j = 0; j < k; ++j) {
     double b = 0.0;
-    for (Eigen::Index c = 0; c < m; ++c) b += coefficients(j, c) * ws.monomials[c];
-    ws.weights[j] = b;
+    for (Eigen::Index c = 0; c < m; ++c) b += coefficients(j, c) * mono[c];
+    weights[j] = b;
   }
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    double h = mean[r];
-    for (Eigen::Index j = 0; j < k; ++j) h += modes(r, j) * ws.weights[j];
-    ws.landmarks[r] = h;
+  double* __restrict h = ws.landmarks.data();
+  const double* meanData = mean.data();
+  for (Eigen::Index r = 0; r < rows; ++r) h[r] = meanData[r];
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double* __restrict column = modes.data() + j * rows;
+    const double b = weights[j];
+    for (Eigen::Index r = 0; r < rows; ++r) h[r] += column[r] * b;
   }
   out.resize(static_cast<std::size_t>(landmarkCount));
-  for (int i = 0; i < landmarkCount; ++i) out[i] = Vector2(ws.landmarks[2 * i], ws.landmarks[2 * i + 1]);
+  for (int i = 0; i < landmarkCount; ++i) out[i] = Vector2(h[2 * i], h[2 * i + 1]);
   return isSimplePolygon(out) && signedArea(out) > 0.0;
 }
 

@@ -3,6 +3,7 @@
 
 #include "arplace/error.hpp"
 #include "arplace/geometry/pose.hpp"
+#include "arplace/gsm/pdm.hpp"
 #include "arplace/gsm/synthetic.hpp"
 
 #include <gtest/gtest.h>
@@ -137,6 +138,56 @@ TEST(GsmModel, ReconstructionIsMeanPlusModesTimesRegression) {
   EXPECT_NEAR((*b)[0].x(), kSquare[0].x() + b0, 1e-15);
   EXPECT_NEAR((*b)[3].y(), kSquare[3].y() + b1, 1e-15);
   EXPECT_NEAR((*b)[1].x(), kSquare[1].x(), 0.0);
+}
+
+TEST(GsmModel, ReconstructionSumsInTheDocumentedOrderToTheBit) {
+  // The fast loops keep every sum's order: b_j = sum over c from 0 of W_jc m_c, and
+  // h_r = mean_r + modes_r0 b_0 + modes_r1 b_1 + ...; the result equals that reference exactly.
+  for (const char* grasp : {"side", "top"}) {
+    const GeneralizedSuccessModel m = syntheticB21rModel(grasp);
+    Polygon out;
+    ReconstructionWorkspace ws;
+    Eigen::VectorXd mono;
+    int compared = 0;
+    for (double dx = -0.2; dx < 0.8; dx += 0.0173)
+      for (double dpsi = -3.1; dpsi < 3.1; dpsi += 0.0531) {
+        if (!m.reconstruct(dx, dpsi, out, ws)) continue;
+        const double f[2] = {dx, *m.domainAngle(dx, dpsi)};
+        monomials(f, m.featureCount(), m.regressionDegree, mono);
+        for (int i = 0; i < m.landmarkCount; ++i)
+          for (int axis = 0; axis < 2; ++axis) {
+            const Eigen::Index r = 2 * i + axis;
+            double h = m.mean[r];
+            for (Eigen::Index j = 0; j < m.modeCount(); ++j) {
+              double b = 0.0;
+              for (Eigen::Index c = 0; c < mono.size(); ++c) b += m.coefficients(j, c) * mono[c];
+              h += m.modes(r, j) * b;
+            }
+            ASSERT_EQ(out[static_cast<std::size_t>(i)][axis], h) << grasp << " " << dx << " " << dpsi << " " << r;
+          }
+        ++compared;
+      }
+    EXPECT_GT(compared, 200) << grasp;
+  }
+}
+
+TEST(GsmModel, DomainBorderToleranceOnASlantedEdge) {
+  // A triangle domain: points on or within 1e-12 of its slanted edge are inside, 1e-9 off it not.
+  GeneralizedSuccessModel m = shiftingModel(0.0, 0.0, -1.0, 1.0);
+  m.domain = {{0.0, -1.0}, {1.0, -1.0}, {0.0, 1.0}};
+  ASSERT_NO_THROW(m.validate("test"));
+  // The slanted edge from (1, -1) to (0, 1): dpsi = 1 - 2 dx; its outward normal is (2, 1) / sqrt(5).
+  const Vector2 normal = Vector2(2.0, 1.0).normalized();
+  for (const double t : {0.1, 0.37, 0.5, 0.9}) {
+    const Vector2 onEdge(t, 1.0 - 2.0 * t);
+    EXPECT_TRUE(m.inDomain(onEdge.x(), onEdge.y())) << t;
+    const Vector2 justOff = onEdge + 0.5e-12 * normal;
+    EXPECT_TRUE(m.inDomain(justOff.x(), justOff.y())) << t;
+    const Vector2 off = onEdge + 1e-9 * normal;
+    EXPECT_FALSE(m.inDomain(off.x(), off.y())) << t;
+    const Vector2 in = onEdge - 1e-9 * normal;
+    EXPECT_TRUE(m.inDomain(in.x(), in.y())) << t;
+  }
 }
 
 TEST(GsmModel, NoBoundaryOutsideTheDomain) {
