@@ -27,16 +27,28 @@ const arplace::ModelCatalog& catalog() {
   return c;
 }
 
-// A new session and its first result: everything computed once.
+// Every stage recomputed on a warm session: a full step.
 void caseStudyStep(benchmark::State& state) {
   const arplace::Scene scene = arplace::makeCaseStudyScene();
-  arplace::Session(scene, catalog()).result();  // warm-up
+  arplace::Session session(scene, catalog());
+  session.result();
   for (auto _ : state) {
-    arplace::Session session(scene, catalog());
+    session.invalidateAll();
     const arplace::SessionResult& r = session.result();
     benchmark::DoNotOptimize(&r);
   }
   state.SetLabel("2 objects x 2 types x 2 arms x 4 edges, obstacles, travel time, plans A-E");
+}
+
+// A new session and its first result (cold buffers).
+void caseStudyNewSession(benchmark::State& state) {
+  const arplace::Scene scene = arplace::makeCaseStudyScene();
+  arplace::Session(scene, catalog()).result();  // warm-up
+  for (auto _ : state) {
+    arplace::Session fresh(scene, catalog());
+    const arplace::SessionResult& r = fresh.result();
+    benchmark::DoNotOptimize(&r);
+  }
 }
 
 // The robot moves by 5 cm back and forth: travel time, utilities and plans.
@@ -93,6 +105,7 @@ void objectEstimate(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(caseStudyStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(caseStudyNewSession)->Unit(benchmark::kMillisecond);
 BENCHMARK(robotMoved)->Unit(benchmark::kMillisecond);
 BENCHMARK(obstacleAdded)->Unit(benchmark::kMillisecond);
 BENCHMARK(objectEstimate)->Unit(benchmark::kMillisecond);

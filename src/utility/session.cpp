@@ -660,6 +660,15 @@ void Session::applyScene(const Scene& next) {
   if (pd.has_value() != next.putDown.has_value() || (pd && !samePose(*pd, *next.putDown))) setPutDown(next.putDown);
 }
 
+void Session::invalidateAll() {
+  State& s = *s_;
+  s.invalidateAllArplaces();
+  s.occupancyValid = s.repellerValid = s.blockedValid = s.travelValid = false;
+  s.twoValid = s.bothValid = s.plansValid = false;
+  for (auto& [name, c] : s.objects) c.combinedValid = c.utilityValid = c.planInputValid = false;
+  s.pairCombinedValid = s.pairUtilityValid = false;
+}
+
 const SessionResult& Session::result() {
   s_->refresh();
   return s_->result;

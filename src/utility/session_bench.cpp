@@ -105,25 +105,33 @@ std::vector<BenchmarkRow> runSessionBenchmark(const ModelCatalog& catalog, int r
   const Scene scene = makeCaseStudyScene();
   std::vector<BenchmarkRow> rows;
 
-  // A whole step from scratch.
+  // A whole step: every stage recomputed on a warm session.
   {
+    Session session(scene, catalog);
+    std::vector<BenchmarkRow> more =
+        measure("case_study_step", session, runs, [&](int) { session.invalidateAll(); });
+    for (BenchmarkRow& row : more)
+      if (row.step == "overall") {
+        row.dissertationMs = 500.0;
+        row.dissertationNote =
+            "8.2: complex ARPlaces with many obstacles 'well below 500 milliseconds' (Matlab; a simple ARPlace "
+            "40-50 ms, 8.1); plans for several objects need more ARPlaces, 'an option only used when there are "
+            "sufficient computational resources' (7.5.2)";
+      }
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  // The same from a new session: cold buffers (allocations, the travel-time planner's arena).
+  {
+    Session(scene, catalog).result();  // warm-up of the thread-local engines
     std::optional<Session> session;
-    Session(scene, catalog).result();  // warm-up (thread-local engines, allocations)
     std::vector<double> overall;
-    std::map<std::string, std::vector<double>> stages;
     for (int run = 0; run < runs; ++run) {
       const auto start = Clock::now();
       session.emplace(scene, catalog);
-      const SessionResult& r = session->result();
+      session->result();
       overall.push_back(msSince(start));
-      for (const auto& [k, v] : r.stageMs) stages[k].push_back(v);
     }
-    for (auto& [k, v] : stages) rows.push_back(makeRow("case_study_step", k, scene.samples.objectSamples, v));
-    BenchmarkRow row = makeRow("case_study_step", "overall", scene.samples.objectSamples, overall);
-    row.dissertationMs = 500.0;
-    row.dissertationNote =
-        "8.2: complex ARPlaces with many obstacles 'well below 500 milliseconds' (Matlab; simple ones 40-50 ms, 8.1)";
-    rows.push_back(row);
+    rows.push_back(makeRow("case_study_new_session", "overall", scene.samples.objectSamples, overall));
   }
   {
     Session session(scene, catalog);

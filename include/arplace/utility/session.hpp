@@ -202,6 +202,10 @@ class Session {
   ///         a session keeps
   void applyScene(const Scene& next);
 
+  /// Marks every stage stale: the next result() recomputes everything (a full step with warm
+  /// buffers, e.g. for benchmarks or after the models changed on disk).
+  void invalidateAll();
+
   // ---- results ----
 
   /// Recomputes what the updates since the last call made stale and returns the report.
@@ -253,9 +257,10 @@ Scene makeCaseStudyScene();
 
 /// The session benchmark (bench/bench_session.cpp and `arplace bench`), `runs` runs per case
 /// after one warm-up, on makeCaseStudyScene() with `catalog`:
-///  - "case_study_step": a new session and its first result (two objects, two types, two arms,
-///    four edges, obstacles, travel time, the two-object place, plans A-E); steps "overall" and
-///    the stages of SessionResult::stageMs;
+///  - "case_study_step": every stage recomputed (invalidateAll + result) on a warm session (two
+///    objects, two types, two arms, four edges, obstacles, travel time, the two-object place,
+///    plans A-E); steps "overall" and the stages of SessionResult::stageMs;
+///  - "case_study_new_session": the same from a new session (cold buffers), "overall" only;
 ///  - "session_robot_moved": the robot moves back and forth by 5 cm (travel time, utilities,
 ///    plans are recomputed);
 ///  - "session_obstacle_added": a chair appears and disappears again;

@@ -192,6 +192,15 @@ TEST_F(SessionTest, FirstResultComputesEveryStageOnceAndEqualsFullRecomputation)
   expectEqualsFullRecomputation(session);
 }
 
+TEST_F(SessionTest, InvalidateAllRecomputesEverythingToTheSameResult) {
+  const SessionCounters first = session.lastRecomputed();
+  const Grid before = session.pairUtility();
+  session.invalidateAll();
+  session.result();
+  EXPECT_EQ(session.lastRecomputed(), first);
+  EXPECT_SAME_GRID(session.pairUtility(), before);
+}
+
 TEST_F(SessionTest, NoUpdateRecomputesNothing) {
   session.result();
   EXPECT_EQ(session.lastRecomputed().total(), 0);
@@ -514,7 +523,7 @@ TEST(CaseStudyScene, SessionBenchmarkHasAnOverallRowPerCase) {
     if (r.step == "overall") overall.insert(r.caseName);
     EXPECT_GE(r.medianMs, 0.0);
   }
-  EXPECT_EQ(cases, (std::set<std::string>{"case_study_step", "session_robot_moved", "session_obstacle_added",
+  EXPECT_EQ(cases, (std::set<std::string>{"case_study_step", "case_study_new_session", "session_robot_moved", "session_obstacle_added",
                                           "session_object_estimate"}));
   EXPECT_EQ(overall, cases);
 }
