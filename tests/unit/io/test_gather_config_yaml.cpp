@@ -52,9 +52,14 @@ TEST(GatherConfigYaml, ShippedSideConfigHasTheDissertationsDesign) {
   const auto psi = rangeValues(c.plan.design.objDpsi, true);
   EXPECT_NEAR(psi.front(), -170.0 * kPi / 180.0, 1e-12);
   EXPECT_NEAR(psi.back(), -30.0 * kPi / 180.0, 1e-12);
-  ASSERT_EQ(c.prefilters.size(), 1u);
+  // Both prefilters of 3.2.2, as the shipped dataset data/side_right.csv.gz was gathered.
+  ASSERT_EQ(c.prefilters.size(), 2u);
   EXPECT_EQ(c.prefilters[0].name, "table_distance");
   EXPECT_FALSE(c.prefilters[0].radius);
+  EXPECT_EQ(c.prefilters[1].name, "capability_map");
+  ASSERT_EQ(c.prefilters[1].maps.size(), 1u);
+  EXPECT_EQ(fs::weakly_canonical(c.prefilters[1].maps[0]), fs::weakly_canonical(kSource / "maps" / "b21r_right.capmap"));
+  EXPECT_EQ(c.prefilters[1].neighbourDirections, 3);
 }
 
 TEST(GatherConfigYaml, ShippedTopAndSmokeConfigs) {
