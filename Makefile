@@ -19,10 +19,8 @@ DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
 .PHONY: demo test deps build unit sanitize fuzz consumer bench clean datasets models
 
 demo: build
-	@mkdir -p demo_out
-	./$(BUILD)/apps/arplace query scenes/kitchen.scene.yaml --object cup1 \
-	  --png demo_out/arplace.png --json demo_out/result.json --grid demo_out/grid.json
-	@echo "pictures and results in demo_out/"
+	./$(BUILD)/apps/arplace demo --out demo_out
+	@echo "the chapter-7 case study: demo_out/report.md, a picture per step (demo_out/step*.png), demo_out/demo.json"
 
 test: unit consumer sanitize fuzz
 
