@@ -203,5 +203,22 @@ TEST(EdgeArplace, UnknownYawSpreadsTheSideGraspArplace) {
   EXPECT_GT(pUnknown, 0.0);
 }
 
+TEST(EdgeArplace, TheSyntheticModelsBoundariesTakeTheSimplicityFastPath) {
+  // The online cost rests on it (geometry/polygon.hpp): every boundary the shipped synthetic models
+  // reconstruct for a spread of object poses is clearly star-shaped, so isSimplePolygon is O(n).
+  for (const char* grasp : {"side", "top"}) {
+    const GeneralizedSuccessModel model = syntheticB21rModel(grasp);
+    for (const bool yawKnown : {true, false}) {
+      EdgeProblem p = problemFor(model, 0.2, -kPi / 2, 0.05, 0.6, 0.03);
+      p.object.yawKnown = yawKnown;
+      p.samples = 300;
+      EdgeArplace engine;
+      engine.compute(p);
+      ASSERT_GT(engine.validBoundaryCount(), 50) << grasp;
+      for (const Polygon& b : engine.boundaries()) EXPECT_TRUE(isClearlyStarShaped(b)) << grasp;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace arplace
