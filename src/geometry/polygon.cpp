@@ -123,7 +123,7 @@ bool isSimplePolygon(std::span<const Vector2> polygon) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vector2& p = polygon[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
-    if (p == polygon[(i + 1) % n]) return false;  // degenerate edge
+    if (p == polygon[i + 1 == n ? 0 : i + 1]) return false;  // degenerate edge
   }
   if (isClearlyStarShaped(polygon)) return true;
   constexpr std::size_t kSweepMax = 64;

@@ -43,6 +43,43 @@ bool polygonContains(const std::vector<std::vector<double>>& poly, double x, dou
   return false;
 }
 
+// monomials() for the common shapes, spelled out: 1, f0, f1, f0^2, f0 f1, f1^2 (and the one-feature
+// prefix 1, f0, f0^2). Each product is formed as monomials() forms it (1 * f0 * f0 = f0 * f0
+// exactly), so the values are the same to the bit. Other shapes use monomials().
+void regressionTerms(const double* f, int featureCount, int degree, Eigen::VectorXd& out) {
+  if (featureCount == 2 && degree == 2) {
+    if (out.size() != 6) out.resize(6);
+    out[0] = 1.0;
+    out[1] = f[0];
+    out[2] = f[1];
+    out[3] = f[0] * f[0];
+    out[4] = f[0] * f[1];
+    out[5] = f[1] * f[1];
+    return;
+  }
+  if (featureCount == 1 && degree >= 0 && degree <= 2) {
+    if (out.size() != degree + 1) out.resize(degree + 1);
+    out[0] = 1.0;
+    if (degree >= 1) out[1] = f[0];
+    if (degree >= 2) out[2] = f[0] * f[0];
+    return;
+  }
+  monomials(f, featureCount, degree, out);
+}
+
+// h_r = mean_r + modes_r0 b_0 + modes_r1 b_1 + ... (in that order) for K modes known at compile
+// time; `modes` is column-major with `rows` rows.
+template <int K>
+void landmarkSum(const double* mean, const double* modes, Eigen::Index rows, const double* b, double* __restrict h) {
+  double w[K];
+  for (int j = 0; j < K; ++j) w[j] = b[j];
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    double v = mean[r];
+    for (int j = 0; j < K; ++j) v += modes[j * rows + r] * w[j];
+    h[r] = v;
+  }
+}
+
 std::string indexed(std::string_view base, std::size_t i) {
   return std::string(base) + "[" + std::to_string(i) + "]";
 }
@@ -89,7 +126,7 @@ bool GeneralizedSuccessModel::reconstruct(double dxObj, double dpsiObj, Polygon&
   const std::optional<double> psi = domainAngle(dxObj, dpsiObj);
   if (!psi) return false;
   const double f[2] = {dxObj, *psi};
-  monomials(f, featureCount(), regressionDegree, ws.monomials);
+  regressionTerms(f, featureCount(), regressionDegree, ws.monomials);
 
   const Eigen::Index k = modes.cols();
   const Eigen::Index m = ws.monomials.size();
@@ -103,8 +140,8 @@ bool GeneralizedSuccessModel::reconstruct(double dxObj, double dpsiObj, Polygon&
 
   // Explicit loops: the sizes are tiny (k <= 2L, M <= 6) and this guarantees no temporaries. Every
   // sum keeps its order (b_j from c = 0 up, h_r = mean_r + modes_r0 b_0 + modes_r1 b_1 + ...), so
-  // the result is the same to the bit; the landmark sum runs mode by mode down the contiguous
-  // columns of `modes`, which vectorises over r.
+  // the result is the same to the bit; up to 6 modes the landmark sum is unrolled over the modes,
+  // more run mode by mode down the contiguous columns of `modes`.
   const double* mono = ws.monomials.data();
   double* weights = ws.weights.data();
   for (Eigen::Index j = 0; j < k; ++j) {
@@ -114,11 +151,21 @@ bool GeneralizedSuccessModel::reconstruct(double dxObj, double dpsiObj, Polygon&
   }
   double* __restrict h = ws.landmarks.data();
   const double* meanData = mean.data();
-  for (Eigen::Index r = 0; r < rows; ++r) h[r] = meanData[r];
-  for (Eigen::Index j = 0; j < k; ++j) {
-    const double* __restrict column = modes.data() + j * rows;
-    const double b = weights[j];
-    for (Eigen::Index r = 0; r < rows; ++r) h[r] += column[r] * b;
+  const double* modeData = modes.data();
+  switch (k) {
+    case 1: landmarkSum<1>(meanData, modeData, rows, weights, h); break;
+    case 2: landmarkSum<2>(meanData, modeData, rows, weights, h); break;
+    case 3: landmarkSum<3>(meanData, modeData, rows, weights, h); break;
+    case 4: landmarkSum<4>(meanData, modeData, rows, weights, h); break;
+    case 5: landmarkSum<5>(meanData, modeData, rows, weights, h); break;
+    case 6: landmarkSum<6>(meanData, modeData, rows, weights, h); break;
+    default:
+      for (Eigen::Index r = 0; r < rows; ++r) h[r] = meanData[r];
+      for (Eigen::Index j = 0; j < k; ++j) {
+        const double* __restrict column = modeData + j * rows;
+        const double b = weights[j];
+        for (Eigen::Index r = 0; r < rows; ++r) h[r] += column[r] * b;
+      }
   }
   out.resize(static_cast<std::size_t>(landmarkCount));
   for (int i = 0; i < landmarkCount; ++i) out[i] = Vector2(h[2 * i], h[2 * i + 1]);
