@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -143,8 +144,17 @@ TEST(GsmModel, ReconstructionIsMeanPlusModesTimesRegression) {
 TEST(GsmModel, ReconstructionSumsInTheDocumentedOrderToTheBit) {
   // The fast loops keep every sum's order: b_j = sum over c from 0 of W_jc m_c, and
   // h_r = mean_r + modes_r0 b_0 + modes_r1 b_1 + ...; the result equals that reference exactly.
-  for (const char* grasp : {"side", "top"}) {
-    const GeneralizedSuccessModel m = syntheticB21rModel(grasp);
+  for (const char* grasp : {"side", "top"})
+  for (const int degree : {0, 1, 2, 3}) {
+    // The shipped degree 2, and the other degrees with the coefficients cut or padded (small
+    // values), so that every branch of the regression terms is compared.
+    GeneralizedSuccessModel m = syntheticB21rModel(grasp);
+    const Eigen::MatrixXd c2 = m.coefficients;
+    m.regressionDegree = degree;
+    m.coefficients = Eigen::MatrixXd::Constant(c2.rows(), m.monomialCount(), 1e-3);
+    const Eigen::Index keep = std::min<Eigen::Index>(c2.cols(), m.coefficients.cols());
+    m.coefficients.leftCols(keep) = c2.leftCols(keep);
+    ASSERT_NO_THROW(m.validate("test"));
     Polygon out;
     ReconstructionWorkspace ws;
     Eigen::VectorXd mono;
@@ -163,11 +173,11 @@ TEST(GsmModel, ReconstructionSumsInTheDocumentedOrderToTheBit) {
               for (Eigen::Index c = 0; c < mono.size(); ++c) b += m.coefficients(j, c) * mono[c];
               h += m.modes(r, j) * b;
             }
-            ASSERT_EQ(out[static_cast<std::size_t>(i)][axis], h) << grasp << " " << dx << " " << dpsi << " " << r;
+            ASSERT_EQ(out[static_cast<std::size_t>(i)][axis], h) << grasp << " degree " << degree << " " << dx << " " << dpsi << " " << r;
           }
         ++compared;
       }
-    EXPECT_GT(compared, 200) << grasp;
+    EXPECT_GT(compared, 200) << grasp << " degree " << degree;
   }
 }
 
