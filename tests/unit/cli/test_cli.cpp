@@ -1,70 +1,38 @@
 // The command-line contract of DESIGN.md §6, on the real `arplace` program: exit codes, one-line
 // errors naming file and field, outputs, nothing half-written.
 #include "arplace/io/grid_json.hpp"
+#include "support/run_cli.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+using arplace::test::CliRun;
+using arplace::test::slurp;
 
-const std::string kCli = ARPLACE_CLI;
-const fs::path kSource = ARPLACE_SOURCE_DIR;
+const fs::path kSource = arplace::test::sourceDir();
 
-CliRun run(const std::string& args) {
-  const fs::path errFile = fs::temp_directory_path() / ("arplace_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = kCli + " " + args + " 2>" + errFile.string();
-  CliRun r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
+CliRun run(const std::string& args) { return arplace::test::runCli(args); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public arplace::test::CliTest {
  protected:
+  Cli() : CliTest("arplace_cli") {}
   void SetUp() override {
-    if (kCli.empty()) GTEST_SKIP() << "built without the arplace program";
-    dir_ = fs::temp_directory_path() / ("arplace_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
+    if (IsSkipped()) return;
     // A private copy of the shipped scene and models that each test may break.
     fs::copy(kSource / "models", dir_ / "models", fs::copy_options::recursive);
     fs::create_directories(dir_ / "scenes");
     fs::copy(kSource / "scenes" / "kitchen.scene.yaml", dir_ / "scenes" / "kitchen.scene.yaml");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string scene() const { return (dir_ / "scenes" / "kitchen.scene.yaml").string(); }
   void replaceInScene(const std::string& from, const std::string& to) {
     std::string text = slurp(scene());
@@ -73,7 +41,6 @@ class Cli : public ::testing::Test {
     text.replace(pos, from.size(), to);
     std::ofstream(scene()) << text;
   }
-  fs::path dir_;
 };
 
 TEST_F(Cli, HelpExitsZeroForTheProgramAndEverySubcommand) {

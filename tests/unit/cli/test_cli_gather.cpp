@@ -6,11 +6,12 @@
 #include "arplace/io/experience_store.hpp"
 #include "arplace/io/robot_yaml.hpp"
 
+#include "support/run_cli.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -28,32 +29,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kCli = ARPLACE_CLI;
-const fs::path kSource = ARPLACE_SOURCE_DIR;
+using arplace::test::CliRun;
 
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+const std::string kCli = arplace::test::cliProgram();
+const fs::path kSource = arplace::test::sourceDir();
 
-CliRun run(const std::string& args) {
-  const fs::path errFile = fs::temp_directory_path() / ("arplace_cli_gather_err_" + std::to_string(::getpid()));
-  const std::string cmd = kCli + " " + args + " 2>" + errFile.string();
-  CliRun r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
+CliRun run(const std::string& args) { return arplace::test::runCli(args); }
 
 // The smoke design with the analytic runner slowed to `wallTime` s per episode, robot from the tree.
 std::string smokeConfig(double wallTime, const std::string& prefilters = "[table_distance]") {
@@ -69,19 +50,9 @@ std::string smokeConfig(double wallTime, const std::string& prefilters = "[table
          "prefilters: " + prefilters + "\n";
 }
 
-class CliGather : public ::testing::Test {
+class CliGather : public arplace::test::CliTest {
  protected:
-  void SetUp() override {
-    if (kCli.empty()) GTEST_SKIP() << "built without the arplace program";
-    dir_ = fs::temp_directory_path() / ("arplace_cli_gather_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
-  fs::path dir_;
+  CliGather() : CliTest("arplace_cli_gather") {}
 };
 
 void expectSameRows(const std::vector<arplace::Experience>& a, const std::vector<arplace::Experience>& b) {

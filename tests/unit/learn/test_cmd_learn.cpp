@@ -2,45 +2,24 @@
 #include "arplace/io/experience_store.hpp"
 #include "arplace/io/gsm_json.hpp"
 
+#include "support/run_cli.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
 namespace arplace {
 namespace {
 
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
+using CliResult = test::CliRun;
 
-CliResult runCli(const std::string& args) {
-  const fs::path errFile = fs::temp_directory_path() / ("arplace_learn_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(ARPLACE_CLI) + " " + args + " 2>" + errFile.string();
-  CliResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errFile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
+CliResult runCli(const std::string& args) { return test::runCli(args); }
 
 /// Successes inside a disc that moves with dx_obj and dy with dpsi_obj; the top grasp ignores yaw.
 std::vector<Experience> discExperience(const std::string& grasp) {
@@ -65,18 +44,9 @@ std::vector<Experience> discExperience(const std::string& grasp) {
   return rows;
 }
 
-class CmdLearn : public ::testing::Test {
+class CmdLearn : public test::CliTest {
  protected:
-  void SetUp() override {
-    if (std::string(ARPLACE_CLI).empty()) GTEST_SKIP() << "built without the arplace program";
-    dir_ = fs::temp_directory_path() / ("arplace_cmd_learn_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  CmdLearn() : CliTest("arplace_cmd_learn") {}
 };
 
 TEST_F(CmdLearn, LearnsFromCsvWithReportAndJson) {

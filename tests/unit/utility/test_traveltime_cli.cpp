@@ -2,69 +2,29 @@
 // picture, exit codes and one-line errors.
 #include "arplace/render/png.hpp"
 
+#include "support/run_cli.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-#ifdef ARPLACE_CLI
-const std::string kCli = ARPLACE_CLI;
-#else
-const std::string kCli;
-#endif
-#ifdef ARPLACE_SOURCE_DIR
-const fs::path kSource = ARPLACE_SOURCE_DIR;
-#else
-const fs::path kSource = ".";
-#endif
+using CliResult = arplace::test::CliRun;
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
+const fs::path kSource = arplace::test::sourceDir();
 
-class TravelTimeCli : public ::testing::Test {
+class TravelTimeCli : public arplace::test::CliTest {
  protected:
-  void SetUp() override {
-    if (kCli.empty()) GTEST_SKIP() << "built without the arplace program";
-    dir_ = fs::temp_directory_path() / ("arplace_traveltime_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
-  CliResult run(const std::string& args) const {
-    const fs::path errFile = dir_ / "stderr.txt";
-    const std::string cmd = kCli + " traveltime " + args + " 2>" + errFile.string();
-    CliResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(errFile);
-    std::stringstream ss;
-    ss << e.rdbuf();
-    r.err = ss.str();
-    return r;
-  }
+  TravelTimeCli() : CliTest("arplace_traveltime") {}
+  CliResult run(const std::string& args) const { return arplace::test::runCli("traveltime " + args); }
   std::string kitchen() const { return (kSource / "scenes" / "kitchen.scene.yaml").string(); }
-  fs::path dir_;
 };
 
 TEST_F(TravelTimeCli, StraightAheadFromTheDoor) {
