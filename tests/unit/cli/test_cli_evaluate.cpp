@@ -1,0 +1,106 @@
+// `arplace evaluate`: the smoke config runs in the MuJoCo simulator and writes summary.json,
+// report.md, the trials, one chart per sweep and the utility charts; --jobs does not change the
+// results; bad configs and options exit 2 with one line naming the file and the field, an
+// unreadable model exits 3.
+#include "support/run_cli.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace arplace::test {
+namespace {
+
+class CliEvaluate : public CliTest {
+ protected:
+  CliEvaluate() : CliTest("arplace_cli_evaluate") {}
+  std::string smoke() const { return (sourceDir() / "evaluation" / "smoke.yaml").string(); }
+};
+
+TEST_F(CliEvaluate, SmokeConfigWritesTheSummaryReportAndCharts) {
+  const CliRun r = runCli("evaluate " + smoke() + " --out " + path("out") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ARPLACE"), std::string::npos);
+  for (const char* f : {"summary.json", "report.md", "placement_trials.csv", "placement_object.png", "placement_robot.png",
+                        "placement_both.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(j.at("runner"), "mujoco");
+  const nlohmann::json& rows = j.at("placement");
+  ASSERT_EQ(rows.size(), 4u * 4u);  // 4 levels (2 object, 1 robot, 1 both) x 4 strategies
+  for (const nlohmann::json& row : rows) {
+    EXPECT_EQ(row.at("trials"), 3);
+    for (const char* field : {"sweep", "sigma_obj", "sigma_rob", "strategy", "successes", "p_value_vs_arplace"})
+      EXPECT_TRUE(row.contains(field)) << field;
+  }
+  EXPECT_EQ(rows[0].at("sweep"), "object");
+  EXPECT_EQ(rows[12].at("sweep"), "both");
+  // The utility study of the smoke config: tasks A-C and overall, one executed configuration.
+  const nlohmann::json& utility = j.at("utility");
+  ASSERT_EQ(utility.size(), 4u);
+  EXPECT_EQ(utility[3].at("task"), "overall");
+  EXPECT_EQ(utility[0].at("cases"), 4);
+  EXPECT_EQ(utility[0].at("executions"), 1);
+  for (const char* f : {"utility_probability.png", "utility_time.png", "utility_realised.png", "utility_cases.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
+}
+
+TEST_F(CliEvaluate, StudiesCanBeChosen) {
+  const CliRun r = runCli("evaluate " + smoke() + " --studies utility --quiet --out " + path("u") + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("placement").empty());
+  EXPECT_EQ(j.at("utility").size(), 4u);
+  const CliRun bad = runCli("evaluate " + smoke() + " --studies sightseeing --out " + path("o"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--studies: unknown study 'sightseeing'"), std::string::npos) << bad.err;
+}
+
+TEST_F(CliEvaluate, ResultsDoNotDependOnTheNumberOfJobs) {
+  const std::string common = "evaluate " + smoke() + " --sweeps both --trials 2 --quiet --json ";
+  const CliRun one = runCli(common + path("one.json") + " --out " + path("one") + " --jobs 1");
+  const CliRun two = runCli(common + path("two.json") + " --out " + path("two") + " --jobs 2");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(two.code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(path("one.json")));
+  const nlohmann::json b = nlohmann::json::parse(slurp(path("two.json")));
+  EXPECT_EQ(a.at("jobs"), 1);
+  EXPECT_EQ(b.at("jobs"), 2);
+  EXPECT_EQ(a.at("placement"), b.at("placement"));
+  EXPECT_EQ(a.at("placement").size(), 4u);
+  EXPECT_EQ(slurp(dir_ / "one" / "placement_trials.csv"), slurp(dir_ / "two" / "placement_trials.csv"));
+}
+
+TEST_F(CliEvaluate, BadConfigsAndOptionsExitTwoNamingTheField) {
+  write("bad.yaml", "version: 1\nseed: 1\nrobot: x.yaml\nmodels: m\nobject: cup\narm: right\n"
+                    "placement:\n  trials: 0\n  sweeps: {both: {sigma: 0.1}}\n");
+  CliRun r = runCli("evaluate " + path("bad.yaml") + " --out " + path("o"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.yaml: placement.trials: must be an integer in [1, 1000000], got '0'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "o"));
+  r = runCli("evaluate " + path("missing.yaml"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.yaml"), std::string::npos) << r.err;
+  r = runCli("evaluate " + smoke() + " --sweeps sideways --out " + path("o"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--sweeps: unknown sweep 'sideways'"), std::string::npos) << r.err;
+  r = runCli("evaluate " + smoke() + " --jobs 0 --out " + path("o"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--jobs"), std::string::npos) << r.err;
+  // An unreadable model: exit 3.
+  std::filesystem::create_directories(dir_ / "models");
+  write("models/catalog.yaml", "robot_radius: 0.25\ntypes: {cup: [side]}\ngrasps:\n  side: {right: side_right.gsm.json}\n");
+  write("models/side_right.gsm.json", "{\"format\": \"arplace-gsm\"");
+  write("badmodel.yaml", "version: 1\nseed: 1\nrobot: " + (sourceDir() / "robots" / "b21r.yaml").string() +
+                             "\nmodels: models\nobject: cup\narm: right\nrunner: analytic\n"
+                             "placement:\n  trials: 1\n  strategies: [ARPLACE, FIXED]\n  sweeps: {both: {sigma: 0.1}}\n");
+  r = runCli("evaluate " + path("badmodel.yaml") + " --out " + path("o"));
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("side_right.gsm.json"), std::string::npos) << r.err;
+  r = runCli("evaluate --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--out"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace arplace::test
