@@ -3,6 +3,7 @@
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/catalog_yaml.hpp"
+#include "arplace/io/gsm_json.hpp"
 #include "arplace/place/benchmark.hpp"
 #include "arplace/utility/session.hpp"
 
@@ -29,8 +30,19 @@ int runBench(const BenchArgs& args) {
     throw InvalidInput("arplace bench", "--cases",
                        "expected all, single_edge, refinements or session, got '" + args.cases + "'");
   std::vector<BenchmarkRow> rows;
-  if (args.cases == "all" || args.cases == "single_edge")
+  std::string shippedSide;
+  if (args.cases == "all" || args.cases == "single_edge") {
     rows = runFig412Benchmark({0.05, 0.025}, args.samples, args.runs);
+    // The same case on the shipped learned side model, when it is there.
+    const std::filesystem::path sideModel = std::filesystem::path(args.models) / "side_right.gsm.json";
+    if (std::filesystem::exists(sideModel)) {
+      const GeneralizedSuccessModel model = io::loadModel(sideModel);
+      const std::vector<BenchmarkRow> more =
+          runFig412Benchmark({0.05, 0.025}, args.samples, args.runs, &model, "single_edge_shipped");
+      rows.insert(rows.end(), more.begin(), more.end());
+      shippedSide = sideModel.string();
+    }
+  }
   if (args.cases == "all" || args.cases == "refinements") {
     const std::vector<BenchmarkRow> more = runRefinementBenchmark(args.runs);
     rows.insert(rows.end(), more.begin(), more.end());
@@ -53,6 +65,9 @@ int runBench(const BenchArgs& args) {
   std::printf("single_edge: one edge, %d object samples, 2 m x 2 m; obstacles_kitchen: 10 pieces of furniture, exact\n"
               "convolution with the pose uncertainty; query_*: the bench kitchen, 6 m x 5 m, obstacles included\n",
               args.samples);
+  if (!shippedSide.empty())
+    std::printf("single_edge: the synthetic side model (as in session 1); single_edge_shipped: the same case on %s\n",
+                shippedSide.c_str());
   if (!sessionModels.empty())
     std::printf("case_study_step, session_*: the chapter-7 kitchen (two objects, two types, two arms, four edges,\n"
                 "obstacles, travel time, plans A-E) on %s; session_* are incremental updates\n",

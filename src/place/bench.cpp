@@ -27,8 +27,8 @@ double msSince(Clock::time_point start) {
 
 }  // namespace
 
-void makeFig412Case(double resolution, int samples, Fig412Case& out) {
-  out.model = syntheticB21rModel("side");
+void makeFig412Case(double resolution, int samples, Fig412Case& out, const GeneralizedSuccessModel* model) {
+  out.model = model != nullptr ? *model : syntheticB21rModel("side");
   out.worldFromRfs = Pose2{1.0, 1.0, kPi / 6.0};
   EdgeProblem& p = out.problem;
   p = EdgeProblem{};
@@ -107,12 +107,13 @@ double percentile(std::vector<double>& values, double p) {
   return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
 }
 
-std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs) {
+std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs,
+                                             const GeneralizedSuccessModel* model, const std::string& caseName) {
   ARPLACE_REQUIRE(runs >= 1, "at least one run");
   std::vector<BenchmarkRow> rows;
   for (const double resolution : resolutions) {
     Fig412Case c;
-    makeFig412Case(resolution, samples, c);
+    makeFig412Case(resolution, samples, c, model);
     EdgeArplace engine;
     Grid world(c.world), naive;
     const char* steps[] = {"reconstruct", "sum", "kernel", "condition", "resample", "overall"};
@@ -141,7 +142,7 @@ std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resoluti
     const double fig412[6] = {fine ? 2.2 : 2.1, fine ? 114.2 : 41.1, fine ? 1.0 : 0.6, 0.0, -1.0, fine ? 117.3 : 44.0};
     for (int s = 0; s < 6; ++s) {
       BenchmarkRow row;
-      row.caseName = "single_edge";
+      row.caseName = caseName;
       row.step = steps[s];
       row.resolution = resolution;
       row.samples = samples;

@@ -30,8 +30,9 @@ struct Fig412Case {
   Fig412Case& operator=(const Fig412Case&) = delete;
 };
 
-/// Fills `out` for a cell size [m] and sample count.
-void makeFig412Case(double resolution, int samples, Fig412Case& out);
+/// Fills `out` for a cell size [m] and sample count, with `model` (copied) instead of the
+/// synthetic side-grasp model when given (e.g. the shipped learned models/side_right.gsm.json).
+void makeFig412Case(double resolution, int samples, Fig412Case& out, const GeneralizedSuccessModel* model = nullptr);
 
 /// The dissertation's method as its Matlab code did it, as the speed-up reference: sample and
 /// reconstruct the boundaries, test every cell of the 2 m x 2 m world area against every boundary
@@ -60,7 +61,11 @@ struct BenchmarkRow {
 /// rows for the steps reconstruct, sum, kernel, condition, resample and overall; the overall rows
 /// carry the naive reference's median and the speed-up, measured interleaved in the same run, and
 /// every row the dissertation's Fig. 4.12 figure for its step (resample has none).
-std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs);
+/// With `model`, the case uses that model and its rows are named `caseName` (for example
+/// "single_edge_shipped" for the learned side model); default: the synthetic model, "single_edge".
+std::vector<BenchmarkRow> runFig412Benchmark(const std::vector<double>& resolutions, int samples, int runs,
+                                             const GeneralizedSuccessModel* model = nullptr,
+                                             const std::string& caseName = "single_edge");
 
 /// The kitchen of the refinement benchmarks (cf. dissertation Fig. 5.9, 5.11): a 6 m x 5 m room at
 /// 5 cm with ten pieces of furniture (the kitchen table, two counters, a TV table, a cupboard, a
