@@ -30,18 +30,7 @@ std::vector<EpisodeRequest> requests(const std::string& grasp) {
   std::vector<EpisodeRequest> out;
   const std::size_t n = 200;
   for (std::size_t k = 0; k < n && !executed.empty(); ++k) {
-    const Experience& e = *executed[k * executed.size() / n];
-    EpisodeRequest r;
-    r.grasp = e.grasp;
-    r.object = grasp == "side" ? "cup" : "glass";
-    r.arm = e.arm;
-    r.objDx = e.objDx;
-    r.objDpsi = e.objDpsi;
-    r.robDx = e.robDx;
-    r.robDy = e.robDy;
-    r.robDpsi = e.robDpsi;
-    r.seed = e.simSeed;
-    out.push_back(r);
+    out.push_back(toRequest(*executed[k * executed.size() / n], grasp == "side" ? "cup" : "glass"));
   }
   return out;
 }

@@ -43,4 +43,18 @@ Experience toExperience(const EpisodeRequest& request, const EpisodeResult& resu
   return e;
 }
 
+EpisodeRequest toRequest(const Experience& experience, const std::string& object) {
+  EpisodeRequest r;
+  r.grasp = experience.grasp;
+  r.object = object;
+  r.arm = experience.arm;
+  r.objDx = experience.objDx;
+  r.objDpsi = experience.objDpsi;
+  r.robDx = experience.robDx;
+  r.robDy = experience.robDy;
+  r.robDpsi = experience.robDpsi;
+  r.seed = experience.simSeed;
+  return r;
+}
+
 }  // namespace arplace

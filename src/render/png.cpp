@@ -787,4 +787,8 @@ RgbImage readPng(const std::filesystem::path& path) {
 #ifdef ARPLACE_RENDER_LSAN_HOOK
 extern "C" const char* __lsan_default_suppressions();  // NOLINT(bugprone-reserved-identifier): the sanitizer's hook
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+// Without this LeakSanitizer prints its "Suppressions used" table to stderr at every exit that
+// matched the suppression, and command-line tests that expect a quiet stderr would see it.
+extern "C" const char* __lsan_default_options();  // NOLINT(bugprone-reserved-identifier): the sanitizer's hook
+extern "C" const char* __lsan_default_options() { return "print_suppressions=0"; }
 #endif

@@ -53,4 +53,8 @@ using EpisodeRunnerFactory = std::function<std::unique_ptr<EpisodeRunner>()>;
 /// The request's row in the store with the result filled in.
 Experience toExperience(const EpisodeRequest& request, const EpisodeResult& result);
 
+/// The request that made a stored row (for replaying it): its key, its seed, and `object` (the
+/// store does not record the object; "" for the grasp's default).
+EpisodeRequest toRequest(const Experience& experience, const std::string& object);
+
 }  // namespace arplace

@@ -80,3 +80,29 @@ TEST(Experience, ToExperienceCopiesRequestAndResult) {
   EXPECT_EQ(e.simSeed, 123456789012345ULL);
   EXPECT_EQ(e.durationS, 11.5);
 }
+
+TEST(Experience, ToRequestInvertsToExperience) {
+  arplace::EpisodeRequest request;
+  request.grasp = "top";
+  request.object = "glass";
+  request.arm = Arm::Left;
+  request.objDx = 0.27;
+  request.objDpsi = -2.6179938779914944;
+  request.robDx = -0.55;
+  request.robDy = 0.15;
+  request.robDpsi = 0.1;
+  request.seed = 987654321ULL;
+  const arplace::EpisodeResult result{Outcome::Success, "", 9.25};
+  const arplace::EpisodeRequest back = arplace::toRequest(arplace::toExperience(request, result), "glass");
+  EXPECT_EQ(back.grasp, request.grasp);
+  EXPECT_EQ(back.object, request.object);
+  EXPECT_EQ(back.arm, request.arm);
+  EXPECT_EQ(back.objDx, request.objDx);
+  EXPECT_EQ(back.objDpsi, request.objDpsi);
+  EXPECT_EQ(back.robDx, request.robDx);
+  EXPECT_EQ(back.robDy, request.robDy);
+  EXPECT_EQ(back.robDpsi, request.robDpsi);
+  EXPECT_EQ(back.seed, request.seed);
+  // The store does not record the object: the caller names it.
+  EXPECT_EQ(arplace::toRequest(arplace::toExperience(request, result), "").object, "");
+}

@@ -9,6 +9,7 @@
 // It also checks the issue-4 targets of the shipped side model: training accuracy >= 95 %,
 // hold-out accuracy >= 93 %, the first two modes >= 90 % of the energy, and at most 2 KB as
 // 32-bit floats.
+#include "arplace/geometry/polygon.hpp"
 #include "arplace/io/experience_store.hpp"
 #include "arplace/io/gsm_json.hpp"
 #include "arplace/learn/learner.hpp"
@@ -108,6 +109,25 @@ TEST(ShippedSideModel, MeetsTheAccuracyEnergyAndSizeTargets) {
   EXPECT_GE(m.training.energy[1], 0.90);
   const std::size_t numbers = modelNumberCount(m);
   EXPECT_LE(4 * numbers, 2048u) << numbers << " numbers";
+}
+
+TEST(ShippedModels, BoundariesTakeTheSimplicityFastPath) {
+  // The online cost rests on it (geometry/polygon.hpp): the boundaries the learned models
+  // reconstruct over their whole domain (5 mm x 1 deg lattice) are clearly star-shaped, so the
+  // simple-polygon test is O(n) instead of the sweep.
+  for (const char* grasp : {"side", "top"}) {
+    const GeneralizedSuccessModel m = io::loadModel(kSource / "models" / (std::string(grasp) + "_right.gsm.json"));
+    int boundaries = 0, star = 0;
+    for (double dx = 0.0; dx <= 0.8; dx += 0.005)
+      for (double deg = -180.0; deg < 180.0; deg += m.usesYaw() ? 1.0 : 400.0) {
+        const std::optional<Polygon> b = m.reconstruct(dx, deg * kPi / 180.0);
+        if (!b) continue;
+        ++boundaries;
+        star += isClearlyStarShaped(*b) ? 1 : 0;
+      }
+    EXPECT_GT(boundaries, 50) << grasp;  // top: one yaw per dx (orientation-free), 5 mm apart over its domain
+    EXPECT_EQ(star, boundaries) << grasp;
+  }
 }
 
 }  // namespace

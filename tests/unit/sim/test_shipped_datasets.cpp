@@ -84,16 +84,7 @@ TEST_P(ShippedDataset, ExecutedEpisodesReplayToTheSameResult) {
   const std::size_t samples = 24;
   for (std::size_t k = 0; k < samples; ++k) {
     const Experience& e = *executed[k * (executed.size() - 1) / (samples - 1)];
-    EpisodeRequest r;
-    r.grasp = e.grasp;
-    r.object = d.config.plan.object;
-    r.arm = e.arm;
-    r.objDx = e.objDx;
-    r.objDpsi = e.objDpsi;
-    r.robDx = e.robDx;
-    r.robDy = e.robDy;
-    r.robDpsi = e.robDpsi;
-    r.seed = e.simSeed;
+    const EpisodeRequest r = toRequest(e, d.config.plan.object);
     const EpisodeResult result = runner.run(r);
     EXPECT_EQ(result.outcome, e.outcome) << e.objDx << " " << e.objDpsi << " " << e.robDx << " " << e.robDy;
     EXPECT_EQ(result.reason, e.reason);
