@@ -14,7 +14,7 @@ CMAKE_FLAGS ?=
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libcairo2-dev \
   libsqlite3-dev zlib1g-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
-  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libboost-dev
 
 .PHONY: demo test deps build unit sanitize fuzz consumer bench clean datasets models
 

@@ -2,8 +2,11 @@
 
 #include "arplace/error.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace arplace {
 
@@ -40,6 +43,52 @@ ChiSquareTest chiSquare2x2(long successesA, long trialsA, long successesB, long 
   test.defined = true;
   test.pValue = chiSquareSurvival1(test.statistic);
   return test;
+}
+
+SampleMoments sampleMoments(std::span<const double> values) {
+  SampleMoments m;
+  m.n = static_cast<long>(values.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (values.empty()) return {0, nan, nan};
+  double sum = 0.0;
+  for (double v : values) {
+    ARPLACE_REQUIRE(std::isfinite(v), "finite sample values");
+    sum += v;
+  }
+  m.mean = sum / static_cast<double>(m.n);
+  if (m.n < 2) {
+    m.sd = nan;
+    return m;
+  }
+  double ss = 0.0;
+  for (double v : values) ss += (v - m.mean) * (v - m.mean);
+  m.sd = std::sqrt(ss / static_cast<double>(m.n - 1));
+  return m;
+}
+
+double studentTSurvival(double t, double df) {
+  ARPLACE_REQUIRE(!std::isnan(t), "t is a number");
+  ARPLACE_REQUIRE(df > 0.0 && !std::isnan(df), "df > 0");
+  if (std::isinf(t)) return t > 0.0 ? 0.0 : 1.0;
+  const boost::math::students_t dist(df);
+  return boost::math::cdf(boost::math::complement(dist, t));
+}
+
+WelchTTest welchTTest(std::span<const double> a, std::span<const double> b) {
+  const SampleMoments ma = sampleMoments(a), mb = sampleMoments(b);
+  WelchTTest w;
+  w.meanA = ma.mean;
+  w.meanB = mb.mean;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  w.t = w.df = w.pValue = nan;
+  if (ma.n < 2 || mb.n < 2) return w;
+  const double va = ma.sd * ma.sd / static_cast<double>(ma.n), vb = mb.sd * mb.sd / static_cast<double>(mb.n);
+  if (!(va + vb > 0.0)) return w;
+  w.defined = true;
+  w.t = (ma.mean - mb.mean) / std::sqrt(va + vb);
+  w.df = (va + vb) * (va + vb) / (va * va / static_cast<double>(ma.n - 1) + vb * vb / static_cast<double>(mb.n - 1));
+  w.pValue = std::min(1.0, 2.0 * studentTSurvival(std::fabs(w.t), w.df));
+  return w;
 }
 
 }  // namespace arplace
