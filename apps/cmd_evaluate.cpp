@@ -3,16 +3,20 @@
 // placement study of dissertation 4.5 (ARPLACE, FIXED, INVERSE_REACHABILITY, NEAREST_REACHABLE
 // under growing object and robot uncertainty), written as DIR/summary.json, DIR/report.md,
 // DIR/placement_trials.csv and DIR/placement_<sweep>.png; and the utility study of 6.3.6
-// (ARPLACE_UTIL against ARPLACE_PROB, expected and realised utility) with its tables and charts.
+// (ARPLACE_UTIL against ARPLACE_PROB, expected and realised utility) with its tables and charts;
+// and the two-object study of 5.6.3.3 (sequential places against the merged place chosen by the
+// transformational rule and by plan utility: execution time, success, Welch's t-test).
 #include "commands.hpp"
 
 #include "arplace/error.hpp"
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/placement.hpp"
 #include "arplace/eval/report.hpp"
+#include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
 #include "arplace/io/atomic_file.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -45,18 +49,21 @@ int runEvaluate(const EvaluateArgs& args) {
     throw InvalidInput("--trials", "", "must be in [1, 1000000], got " + std::to_string(args.trials));
   EvaluationConfig config = loadEvaluationConfig(args.config);
   if (!args.studies.empty()) {
-    bool placementWanted = false, utilityWanted = false;
+    bool placementWanted = false, utilityWanted = false, twoObjectsWanted = false;
     std::stringstream list(args.studies);
     std::string name;
     while (std::getline(list, name, ',')) {
       if (name == "placement") placementWanted = true;
       else if (name == "utility") utilityWanted = true;
-      else throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected placement, utility)");
+      else if (name == "two_objects") twoObjectsWanted = true;
+      else throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected placement, utility, two_objects)");
     }
     if (placementWanted && !config.placement) throw InvalidInput("--studies", "", args.config + " has no placement study");
     if (utilityWanted && !config.utility) throw InvalidInput("--studies", "", args.config + " has no utility study");
+    if (twoObjectsWanted && !config.twoObjects) throw InvalidInput("--studies", "", args.config + " has no two_objects study");
     if (!placementWanted) config.placement.reset();
     if (!utilityWanted) config.utility.reset();
+    if (!twoObjectsWanted) config.twoObjects.reset();
   }
   if (config.placement && args.trials > 0) config.placement->trials = args.trials;
   if (config.placement && !args.sweeps.empty()) {
@@ -109,6 +116,19 @@ int runEvaluate(const EvaluateArgs& args) {
     all.utility = runUtilityStudy(*setup.utilityScene, setup.catalog, *setup.config.utility, setup.runnerFactory, options);
     if (!args.quiet && tty) std::fputc('\n', stderr);
   }
+  if (setup.config.twoObjects) {
+    TwoObjectsRunOptions options;
+    options.jobs = args.jobs;
+    if (!args.quiet) {
+      options.progress = [tty](long done, long total) {
+        if (!tty && done != total && done % 50 != 0) return;
+        std::fprintf(stderr, "%sevaluate two_objects: %ld/%ld units%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
+        std::fflush(stderr);
+      };
+    }
+    all.twoObjects = runTwoObjectsStudy(*setup.twoObjectsScene, setup.catalog, *setup.config.twoObjects, setup.runnerFactory, options);
+    if (!args.quiet && tty) std::fputc('\n', stderr);
+  }
   const EvaluationFiles files = writeEvaluationOutputs(args.out, setup, all);
 
   if (args.json != "-" && all.placement) {
@@ -134,6 +154,18 @@ int runEvaluate(const EvaluateArgs& args) {
       std::printf("%-8s %-9.3f %-9.3f %-11.1f %-11.1f %-13.1f %-13.1f\n", t.task.c_str(), t.meanPProb, t.meanPUtil, t.meanTProb,
                   t.meanTUtil, t.realisedProb, t.realisedUtil);
   }
+  if (args.json != "-" && all.twoObjects) {
+    const TwoObjectsResults& r = *all.twoObjects;
+    std::printf("two_objects %s: %zu distances, %zu executions in %.1f s (%d jobs)\n", args.config.c_str(), r.cases.size(),
+                r.executions.size(), r.wallS, r.jobs);
+    std::printf("%-9s %-11s %9s %10s %8s %s\n", "distance", "strategy", "success", "mean [s]", "merged", "p_vs_sequential");
+    for (const TwoObjectsCell& c : r.cells) {
+      const std::string d = c.distance < 0 ? std::string("all") : std::to_string(static_cast<int>(std::lround(100.0 * r.cases[static_cast<std::size_t>(c.distance)].distance))) + " cm";
+      std::printf("%-9s %-11s %4ld/%-4ld %10.1f %7.0f%% %s\n", d.c_str(), std::string(toString(c.strategy)).c_str(), c.successes,
+                  c.executions, c.meanS, 100.0 * c.mergedFraction,
+                  c.vsSequential && c.vsSequential->defined ? pValueText(c.vsSequential->pValue).c_str() : "-");
+    }
+  }
   if (args.json != "-") std::printf("report: %s\nsummary: %s\n", files.report.string().c_str(), files.summary.string().c_str());
   if (!args.json.empty()) {
     const std::string text = evaluationSummaryJson(setup, all);
@@ -156,7 +188,7 @@ Runner addEvaluateCommand(CLI::App& app) {
   sub->add_option("--json", args->json, "also write summary.json here ('-' for stdout)");
   sub->add_option("--trials", args->trials, "override the trials per strategy and level of the config");
   sub->add_option("--sweeps", args->sweeps, "run only these sweeps of the config (comma list of object, robot, both)");
-  sub->add_option("--studies", args->studies, "run only these studies of the config (comma list of placement, utility)");
+  sub->add_option("--studies", args->studies, "run only these studies of the config (comma list of placement, utility, two_objects)");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   return [args] { return runEvaluate(*args); };
 }

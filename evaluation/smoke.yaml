@@ -1,4 +1,5 @@
-# A tiny version of evaluation/placement.yaml and evaluation/utility.yaml that runs in seconds
+# A tiny version of evaluation/placement.yaml, evaluation/utility.yaml and evaluation/two_objects.yaml
+# that runs in seconds
 # (used by the command-line test): checks the machinery, not the outcome.
 # Run:  arplace evaluate evaluation/smoke.yaml --out /tmp/arplace-smoke
 version: 1
@@ -28,3 +29,10 @@ utility:                             # a tiny version of evaluation/utility.yaml
   tasks: {A: 30, B: 330, C: 2520}
   w_time: 1.0
   execute: {stride: 2, repetitions: 1, time_sigma: 0.18}
+two_objects:                         # a tiny version of evaluation/two_objects.yaml
+  scene: ../scenes/kitchen.scene.yaml
+  first: [3.30, 1.55, 1.5708]
+  second_yaw: -1.5708
+  direction: [0, 1]
+  distances: [0.20, 0.50]
+  repetitions: 2

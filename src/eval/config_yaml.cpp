@@ -203,6 +203,62 @@ UtilityStudyConfig parseUtility(const Reader& r, const YAML::Node& n, std::files
   return u;
 }
 
+// A world pose [x, y, yaw].
+Pose2 parsePose(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const auto s = r.sequence(n, path);
+  if (s.size() != 3) r.fail(path, "expected [x, y, yaw] (3 numbers), got " + std::to_string(s.size()) + " entries", n);
+  return Pose2{r.number(s[0], at(path, 0)), r.number(s[1], at(path, 1)), r.number(s[2], at(path, 2))};
+}
+
+TwoObjectsConfig parseTwoObjects(const Reader& r, const YAML::Node& n, std::filesystem::path& scene,
+                                 const std::filesystem::path& baseDir) {
+  const MapView m(r, n, "two_objects",
+                  {"scene", "type", "first", "second_yaw", "direction", "distances", "sigma_position", "sigma_yaw", "task",
+                   "repetitions", "time_sigma"});
+  TwoObjectsConfig c;
+  scene = baseDir / r.name(m.require("scene"), m.path("scene"));
+  if (auto v = m.get("type")) c.type = r.name(*v, m.path("type"));
+  if (auto v = m.get("first")) c.first = parsePose(r, *v, m.path("first"));
+  if (auto v = m.get("second_yaw")) c.secondYaw = r.number(*v, m.path("second_yaw"));
+  if (auto v = m.get("direction")) {
+    const std::string p = m.path("direction");
+    const auto s = r.sequence(*v, p);
+    if (s.size() != 2) r.fail(p, "expected [x, y] (2 numbers), got " + std::to_string(s.size()) + " entries", *v);
+    const Vector2 d(r.number(s[0], at(p, 0)), r.number(s[1], at(p, 1)));
+    if (!(d.norm() > 1e-9)) r.fail(p, "must not be the zero vector", *v);
+    c.direction = d / d.norm();
+  }
+  if (auto v = m.get("distances")) {
+    const std::string p = m.path("distances");
+    const auto s = r.sequence(*v, p);
+    if (s.empty() || s.size() > 100) r.fail(p, "give 1 to 100 distances, got " + std::to_string(s.size()), *v);
+    c.distances.clear();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double d = r.positive(s[i], at(p, i));
+      if (d > 10.0) r.fail(at(p, i), "must be at most 10 m, got " + describe(s[i]), s[i]);
+      c.distances.push_back(d);
+    }
+  }
+  if (auto v = m.get("sigma_position")) c.sigmaPosition = r.nonNegative(*v, m.path("sigma_position"));
+  if (auto v = m.get("sigma_yaw")) c.sigmaYaw = r.nonNegative(*v, m.path("sigma_yaw"));
+  if (auto v = m.get("task")) {
+    const MapView t(r, *v, "two_objects.task", {"w_success", "w_time", "manipulation_s", "two_object_threshold"});
+    if (auto x = t.get("w_success")) c.wSuccess = r.nonNegative(*x, t.path("w_success"));
+    if (auto x = t.get("w_time")) c.wTime = r.nonNegative(*x, t.path("w_time"));
+    if (auto x = t.get("manipulation_s")) c.manipulationS = r.nonNegative(*x, t.path("manipulation_s"));
+    if (auto x = t.get("two_object_threshold")) {
+      c.threshold = r.number(*x, t.path("two_object_threshold"));
+      if (c.threshold < 0.0 || c.threshold > 1.0) r.fail(t.path("two_object_threshold"), "must be in [0, 1], got " + describe(*x), *x);
+    }
+  }
+  if (auto v = m.get("repetitions")) c.repetitions = static_cast<int>(r.integer(*v, m.path("repetitions"), 1, 100000));
+  if (auto v = m.get("time_sigma")) {
+    c.timeSigma = r.nonNegative(*v, m.path("time_sigma"));
+    if (c.timeSigma > 2.0) r.fail(m.path("time_sigma"), "must be at most 2, got " + describe(*v), *v);
+  }
+  return c;
+}
+
 }  // namespace
 
 EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
@@ -228,10 +284,8 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
   config.models = baseDir / r.name(m.require("models"), "models");
   if (auto v = m.get("capability_map")) config.capabilityMap = baseDir / r.name(*v, "capability_map");
   if (auto v = m.get("runner")) parseRunner(r, *v, config);
-  if (auto v = m.get("two_objects"))
-    r.fail("two_objects", "this study is not implemented yet (issue 7); remove the section", *v);
-  if (!m.get("placement") && !m.get("utility"))
-    r.fail("placement", "missing field (give a placement or a utility study, or both)", root);
+  if (!m.get("placement") && !m.get("utility") && !m.get("two_objects"))
+    r.fail("placement", "missing field (give at least one study: placement, utility, two_objects)", root);
   if (auto v = m.get("placement")) {
     PlacementConfig p = parsePlacement(r, *v);
     p.seed = seed;
@@ -250,6 +304,11 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
     UtilityStudyConfig u = parseUtility(r, *v, config.utilityScene, baseDir);
     u.seed = seed;
     config.utility = std::move(u);
+  }
+  if (auto v = m.get("two_objects")) {
+    TwoObjectsConfig t = parseTwoObjects(r, *v, config.twoObjectsScene, baseDir);
+    t.seed = seed;
+    config.twoObjects = std::move(t);
   }
   return config;
 }
@@ -311,6 +370,32 @@ EvaluationSetup prepareEvaluation(const EvaluationConfig& config) {
     if (!problem.empty()) {
       const std::size_t colon = problem.find(": ");
       throw InvalidInput(src, "utility." + problem.substr(0, colon), colon == std::string::npos ? problem : problem.substr(colon + 2));
+    }
+  }
+  if (config.twoObjects) {
+    const TwoObjectsConfig& t = *config.twoObjects;
+    setup.twoObjectsScene = io::loadScene(config.twoObjectsScene);
+    if (!setup.twoObjectsScene->putDown)
+      throw InvalidInput(src, "two_objects.scene", "the scene " + config.twoObjectsScene.string() +
+                                                       " has no put_down pose (the plans A-E end there)");
+    for (Arm a : {Arm::Right, Arm::Left})
+      if (setup.robot.arm(a) == nullptr)
+        throw InvalidInput(src, "two_objects", "grasping two objects needs both arms; " + config.robot.string() + " has no " +
+                                                   std::string(toString(a)) + " arm");
+    const std::vector<std::string>& grasps = setup.catalog.graspsOf(t.type);
+    if (grasps.empty())
+      throw InvalidInput(src, "two_objects.type", "type '" + t.type + "' unknown to the model catalog " +
+                                                      (config.models / "catalog.yaml").string());
+    EpisodeRequest probe;
+    probe.grasp = grasps.front();
+    probe.object = t.type;
+    probe.objDx = 0.2;
+    if (!requestGraspPose(probe, config.mujoco.tableHeight))
+      throw InvalidInput(src, "two_objects.type", "the simulator has no object '" + t.type + "' with grasp '" + probe.grasp + "'");
+    const std::string problem = validateTwoObjectsConfig(t);
+    if (!problem.empty()) {
+      const std::size_t colon = problem.find(": ");
+      throw InvalidInput(src, "two_objects." + problem.substr(0, colon), colon == std::string::npos ? problem : problem.substr(colon + 2));
     }
   }
   if (!config.placement) return setup;

@@ -3,6 +3,7 @@
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/render/bar_chart.hpp"
+#include "two_objects_report.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -195,6 +196,8 @@ std::string evaluationSummaryJson(const EvaluationSetup& setup, const Evaluation
     j["trials_per_level"] = config.trials;
   } else if (setup.config.utility) {
     j["seed"] = setup.config.utility->seed;
+  } else if (setup.config.twoObjects) {
+    j["seed"] = setup.config.twoObjects->seed;
   }
   double wall = 0.0;
   int jobs = 1;
@@ -203,13 +206,17 @@ std::string evaluationSummaryJson(const EvaluationSetup& setup, const Evaluation
     jobs = results.placement->jobs;
   }
   if (results.utility) wall += results.utility->wallS;
+  if (results.twoObjects) {
+    wall += results.twoObjects->wallS;
+    jobs = results.twoObjects->jobs;
+  }
   j["jobs"] = jobs;
   j["wall_s"] = wall;
   j["placement"] = results.placement && setup.config.placement ? placementRows(*setup.config.placement, *results.placement)
                                                                : nlohmann::json::array();
   j["utility"] = results.utility && setup.config.utility ? utilityRows(*setup.config.utility, *results.utility)
                                                          : nlohmann::json::array();
-  j["two_objects"] = nlohmann::json::array();
+  j["two_objects"] = results.twoObjects && setup.config.twoObjects ? twoObjectsRows(*results.twoObjects) : nlohmann::json::array();
   return j.dump(2) + "\n";
 }
 
@@ -639,6 +646,18 @@ EvaluationFiles writeEvaluationOutputs(const std::filesystem::path& dir, const E
     io::writeFileAtomically(files.utilityExecutions, utilityExecutionsCsv(*setup.config.utility, *results.utility));
     if (!md.empty()) md += "\n";
     md += utilityReportMarkdown(setup, *results.utility, names);
+  }
+  if (results.twoObjects && setup.config.twoObjects) {
+    std::vector<std::string> names;
+    for (const auto& [name, chart] : twoObjectsCharts(*results.twoObjects)) {
+      render::writeBarChartPng(chart, dir / name);
+      files.pictures.push_back(dir / name);
+      names.push_back(name);
+    }
+    files.twoObjectsExecutions = dir / "two_objects_executions.csv";
+    io::writeFileAtomically(files.twoObjectsExecutions, twoObjectsExecutionsCsv(*setup.config.twoObjects, *results.twoObjects));
+    if (!md.empty()) md += "\n";
+    md += twoObjectsReportMarkdown(setup, *results.twoObjects, names);
   }
   files.report = dir / "report.md";
   io::writeFileAtomically(files.report, md);

@@ -8,6 +8,7 @@
 /// `prepareEvaluation` loads what the config names and checks that it fits together.
 
 #include "arplace/eval/placement.hpp"
+#include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
 #include "arplace/place/scene.hpp"
 #include "arplace/place/catalog.hpp"
@@ -44,6 +45,9 @@ struct EvaluationConfig {
   /// prepareEvaluation from the model catalog.
   std::optional<UtilityStudyConfig> utility;
   std::filesystem::path utilityScene;  ///< resolved
+  /// The two-object study (dissertation 5.6.3.3) on `twoObjectsScene`.
+  std::optional<TwoObjectsConfig> twoObjects;
+  std::filesystem::path twoObjectsScene;  ///< resolved
 };
 
 /// Parses a configuration; relative paths are resolved against `baseDir`.
@@ -61,6 +65,7 @@ struct EvaluationSetup {
   ModelCatalog catalog;
   std::optional<CapabilityMap> map;
   std::optional<Scene> utilityScene;  ///< loaded when the config has a utility study
+  std::optional<Scene> twoObjectsScene;  ///< loaded when the config has a two-object study
   EpisodeRunnerFactory runnerFactory;
   /// Per model of the config's grasp ("side_right"): its `note` (e.g. "SYNTHETIC, not learned: ..."),
   /// or for a model without a note its training counts and hold-out accuracy.

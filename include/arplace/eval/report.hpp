@@ -5,10 +5,13 @@
 /// chart per sweep like dissertation Fig. 4.30 (DIR/placement_<sweep>.png); for the utility study
 /// DIR/utility_cases.csv, DIR/utility_executions.csv and the charts of Fig. 6.21
 /// (DIR/utility_probability.png, DIR/utility_time.png) and of the realised utility
-/// (DIR/utility_realised.png).
+/// (DIR/utility_realised.png); for the two-object study DIR/two_objects_executions.csv and the
+/// charts of mean execution time and success per distance (DIR/two_objects_time.png,
+/// DIR/two_objects_success.png).
 
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/placement.hpp"
+#include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
 
 #include <filesystem>
@@ -40,6 +43,7 @@ std::string placementReportMarkdown(const EvaluationSetup& setup, const Placemen
 struct EvaluationResults {
   std::optional<PlacementResults> placement;
   std::optional<UtilityStudyResults> utility;
+  std::optional<TwoObjectsResults> twoObjects;
 };
 
 /// summary.json of every study that ran (placementSummaryJson's fields; "placement" or "utility"
@@ -49,13 +53,29 @@ struct EvaluationResults {
 /// "mean_u_prob", "mean_u_util", "expected_increase", "suboptimal", "executions",
 /// "realised_u_prob", "realised_u_util", "realised_increase", "success_prob", "success_util",
 /// "realised_t_prob", "realised_t_util"}; increases are (util - prob) / |prob| of the mean utilities,
-/// for "overall" the mean of the tasks' increases (as 6.3.6 averages); NaN is null.
+/// for "overall" the mean of the tasks' increases (as 6.3.6 averages); NaN is null. "two_objects" has
+/// one row per (distance, strategy) and one per strategy over all distances (distance null):
+/// {"distance", "strategy", "executions", "successes", "success_ratio", "ci95", "mean_s", "sd_s",
+/// "mean_success_s", "merged_fraction", "t_vs_sequential", "df_vs_sequential",
+/// "p_value_vs_sequential" (null for SEQUENTIAL or when undefined), and for distance rows the plans:
+/// "p12", "scheme", "sequential_plan", "p_sequential", "p_merged", "predicted_s" (the strategy's
+/// grasp legs and manipulation steps as the plans estimate them), "rule_merges", "utility_merges"}.
 std::string evaluationSummaryJson(const EvaluationSetup& setup, const EvaluationResults& results);
 
 /// The utility section of the report: the table of Fig. 6.20 beside the dissertation's numbers,
 /// the realised utilities of the executions beside its +16.9%, +2.8%, 0%.
 std::string utilityReportMarkdown(const EvaluationSetup& setup, const UtilityStudyResults& results,
                                   const std::vector<std::string>& pictures);
+
+/// The two-object section of the report: setup, the plans per distance, time and success per
+/// distance and strategy, Welch's t-tests against SEQUENTIAL, the dissertation's 48 s / 32 s beside
+/// ours, failure reasons.
+std::string twoObjectsReportMarkdown(const EvaluationSetup& setup, const TwoObjectsResults& results,
+                                     const std::vector<std::string>& pictures);
+
+/// One row per execution: distance, repetition, strategy (SEQUENTIAL or MERGED), found, success,
+/// per cup reason and manipulation time, legs, total time.
+std::string twoObjectsExecutionsCsv(const TwoObjectsConfig& config, const TwoObjectsResults& results);
 
 /// Files written by writeEvaluationOutputs.
 struct EvaluationFiles {
@@ -64,6 +84,7 @@ struct EvaluationFiles {
   std::filesystem::path trials;           ///< placement_trials.csv (empty without the placement study)
   std::filesystem::path utilityCases;     ///< utility_cases.csv (empty without the utility study)
   std::filesystem::path utilityExecutions;
+  std::filesystem::path twoObjectsExecutions;  ///< two_objects_executions.csv (empty without that study)
   std::vector<std::filesystem::path> pictures;
 };
 

@@ -1,5 +1,6 @@
 // `arplace evaluate`: the smoke config runs in the MuJoCo simulator and writes summary.json,
-// report.md, the trials, one chart per sweep and the utility charts; --jobs does not change the
+// report.md, the trials, one chart per sweep, the utility charts and the two-object charts; --jobs
+// does not change the
 // results; bad configs and options exit 2 with one line naming the file and the field, an
 // unreadable model exits 3.
 #include "support/run_cli.hpp"
@@ -43,6 +44,21 @@ TEST_F(CliEvaluate, SmokeConfigWritesTheSummaryReportAndCharts) {
   EXPECT_EQ(utility[0].at("executions"), 1);
   for (const char* f : {"utility_probability.png", "utility_time.png", "utility_realised.png", "utility_cases.csv"})
     EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
+  // The two-object study: 2 distances and all of them x 4 strategies.
+  const nlohmann::json& two = j.at("two_objects");
+  ASSERT_EQ(two.size(), 3u * 4u);
+  EXPECT_EQ(two[0].at("strategy"), "SEQUENTIAL");
+  EXPECT_DOUBLE_EQ(two[0].at("distance").get<double>(), 0.2);
+  EXPECT_TRUE(two[11].at("distance").is_null());
+  for (const nlohmann::json& row : two)
+    for (const char* field : {"executions", "successes", "mean_s", "merged_fraction", "p_value_vs_sequential"})
+      EXPECT_TRUE(row.contains(field)) << field;
+  EXPECT_TRUE(two[0].contains("p12"));
+  for (const char* f : {"two_objects_time.png", "two_objects_success.png", "two_objects_executions.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "out" / f)) << f;
+  const std::string report = slurp(dir_ / "out" / "report.md");
+  EXPECT_NE(report.find("# Two objects (dissertation 5.6.3.3)"), std::string::npos);
+  EXPECT_NE(report.find("48 s"), std::string::npos);  // the dissertation's number beside ours
 }
 
 TEST_F(CliEvaluate, StudiesCanBeChosen) {
@@ -69,6 +85,21 @@ TEST_F(CliEvaluate, ResultsDoNotDependOnTheNumberOfJobs) {
   EXPECT_EQ(a.at("placement"), b.at("placement"));
   EXPECT_EQ(a.at("placement").size(), 4u);
   EXPECT_EQ(slurp(dir_ / "one" / "placement_trials.csv"), slurp(dir_ / "two" / "placement_trials.csv"));
+}
+
+TEST_F(CliEvaluate, TwoObjectResultsDoNotDependOnTheNumberOfJobs) {
+  const std::string common = "evaluate " + smoke() + " --studies two_objects --quiet --json ";
+  const CliRun one = runCli(common + path("one.json") + " --out " + path("one") + " --jobs 1");
+  const CliRun two = runCli(common + path("two.json") + " --out " + path("two") + " --jobs 2");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(two.code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(path("one.json")));
+  const nlohmann::json b = nlohmann::json::parse(slurp(path("two.json")));
+  EXPECT_TRUE(a.at("placement").empty());
+  EXPECT_TRUE(a.at("utility").empty());
+  EXPECT_EQ(a.at("two_objects"), b.at("two_objects"));
+  EXPECT_EQ(a.at("two_objects").size(), 12u);
+  EXPECT_EQ(slurp(dir_ / "one" / "two_objects_executions.csv"), slurp(dir_ / "two" / "two_objects_executions.csv"));
 }
 
 TEST_F(CliEvaluate, BadConfigsAndOptionsExitTwoNamingTheField) {

@@ -123,8 +123,8 @@ TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   const std::string noSweeps = replaced(replaced(kGood, "    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}\n", ""),
                                         "    both: {sigma: 0.2}\n", "");
   EXPECT_NE(errorOf(noSweeps).find("placement.sweeps"), std::string::npos) << errorOf(noSweeps);
-  EXPECT_NE(errorOf(kGood + "two_objects: {}\n").find("eval.yaml: two_objects: this study is not implemented yet"),
-            std::string::npos);
+  EXPECT_NE(errorOf(kGood + "two_objects: {}\n").find("eval.yaml: two_objects.scene: missing field"), std::string::npos)
+      << errorOf(kGood + "two_objects: {}\n");
   EXPECT_NE(errorOf("[1, 2").find("eval.yaml: not valid YAML"), std::string::npos);
   EXPECT_NE(errorOf("").find("eval.yaml: empty configuration"), std::string::npos);
   EXPECT_THROW(loadEvaluationConfig(kEvaluationDir / "does_not_exist.yaml"), InvalidInput);
@@ -219,6 +219,89 @@ TEST(EvaluationConfig, PrepareChecksThatThePiecesFit) {
   EXPECT_NE(prepareError(nearTable).find("eval.yaml: placement.candidates.dx_min: must be <= -(robot radius"), std::string::npos)
       << prepareError(nearTable);
   EXPECT_NE(prepareError(replaced(kGood, "../models", "../no_models")).find("no_models"), std::string::npos);
+}
+
+const std::string kTwoObjects = R"(version: 1
+seed: 11
+robot: ../robots/b21r.yaml
+models: ../models
+runner: analytic
+two_objects:
+  scene: ../scenes/kitchen.scene.yaml
+  type: cup
+  first: [3.3, 1.55, 1.5708]
+  second_yaw: -1.5708
+  direction: [0, 2]
+  distances: [0.2, 0.4]
+  sigma_position: 0.02
+  sigma_yaw: 0.1
+  task: {w_success: 40, w_time: 0.2, manipulation_s: 10, two_object_threshold: 0.8}
+  repetitions: 3
+  time_sigma: 0.1
+)";
+
+TEST(EvaluationConfig, ParsesATwoObjectStudy) {
+  const EvaluationConfig c = parse(kTwoObjects);
+  EXPECT_FALSE(c.placement.has_value());
+  EXPECT_FALSE(c.utility.has_value());
+  ASSERT_TRUE(c.twoObjects.has_value());
+  const TwoObjectsConfig& t = *c.twoObjects;
+  EXPECT_EQ(c.twoObjectsScene, kEvaluationDir / "../scenes/kitchen.scene.yaml");
+  EXPECT_EQ(t.seed, 11u);
+  EXPECT_EQ(t.type, "cup");
+  EXPECT_DOUBLE_EQ(t.first.x, 3.3);
+  EXPECT_DOUBLE_EQ(t.first.yaw, 1.5708);
+  EXPECT_DOUBLE_EQ(t.secondYaw, -1.5708);
+  EXPECT_DOUBLE_EQ(t.direction.y(), 1.0);  // normalised
+  ASSERT_EQ(t.distances.size(), 2u);
+  EXPECT_DOUBLE_EQ(t.distances[1], 0.4);
+  EXPECT_DOUBLE_EQ(t.sigmaPosition, 0.02);
+  EXPECT_DOUBLE_EQ(t.sigmaYaw, 0.1);
+  EXPECT_DOUBLE_EQ(t.wSuccess, 40.0);
+  EXPECT_DOUBLE_EQ(t.wTime, 0.2);
+  EXPECT_DOUBLE_EQ(t.manipulationS, 10.0);
+  EXPECT_DOUBLE_EQ(t.threshold, 0.8);
+  EXPECT_EQ(t.repetitions, 3);
+  EXPECT_DOUBLE_EQ(t.timeSigma, 0.1);
+  const EvaluationSetup s = prepareEvaluation(c);
+  ASSERT_TRUE(s.twoObjectsScene.has_value());
+
+  const EvaluationConfig shipped = loadEvaluationConfig(kEvaluationDir / "two_objects.yaml");
+  ASSERT_TRUE(shipped.twoObjects.has_value());
+  EXPECT_EQ(shipped.twoObjects->distances.size(), 9u);  // 5.6.3.3: 20-60 cm in 5 cm steps
+  EXPECT_DOUBLE_EQ(shipped.twoObjects->distances.front(), 0.20);
+  EXPECT_DOUBLE_EQ(shipped.twoObjects->distances.back(), 0.60);
+  EXPECT_DOUBLE_EQ(shipped.twoObjects->threshold, 0.85);
+  EXPECT_NO_THROW(prepareEvaluation(shipped));
+
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"distances: [0.2, 0.4]", "distances: [0.2, -0.4]", "eval.yaml: two_objects.distances[1]: must be > 0"},
+      {"distances: [0.2, 0.4]", "distances: []", "eval.yaml: two_objects.distances: give 1 to 100 distances"},
+      {"direction: [0, 2]", "direction: [0, 0]", "eval.yaml: two_objects.direction: must not be the zero vector"},
+      {"first: [3.3, 1.55, 1.5708]", "first: [3.3, 1.55]", "eval.yaml: two_objects.first: expected [x, y, yaw]"},
+      {"two_object_threshold: 0.8", "two_object_threshold: 1.5", "eval.yaml: two_objects.task.two_object_threshold: must be in [0, 1]"},
+      {"repetitions: 3", "repetitions: 0", "eval.yaml: two_objects.repetitions: must be an integer in [1, 100000]"},
+      {"time_sigma: 0.1", "time_sigma: 3", "eval.yaml: two_objects.time_sigma: must be at most 2"},
+      {"  type: cup\n", "  type: cup\n  colour: red\n", "eval.yaml: two_objects.colour: unknown field"},
+      {"sigma_yaw: 0.1", "sigma_yaw: -0.1", "eval.yaml: two_objects.sigma_yaw: must be >= 0"},
+  };
+  for (const Case& k : cases) {
+    const std::string message = errorOf(replaced(kTwoObjects, k.from, k.to));
+    EXPECT_NE(message.find(k.expected), std::string::npos) << "got: " << message;
+  }
+  auto prepareError = [](const std::string& yaml) -> std::string {
+    try {
+      prepareEvaluation(parse(yaml));
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(prepareError(replaced(kTwoObjects, "type: cup", "type: teapot")).find("eval.yaml: two_objects.type: type 'teapot' unknown"),
+            std::string::npos);
 }
 
 }  // namespace

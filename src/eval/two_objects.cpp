@@ -1,0 +1,388 @@
+#include "arplace/eval/two_objects.hpp"
+
+#include "arplace/error.hpp"
+#include "arplace/eval/utility_study.hpp"
+#include "arplace/geometry/polygon.hpp"
+#include "arplace/geometry/table.hpp"
+#include "arplace/place/report.hpp"
+#include "arplace/place/sampling.hpp"
+#include "arplace/sim/mujoco_episode.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace arplace {
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Runs fn(worker, i) for i in [0, count) on `jobs` threads; the first exception is rethrown.
+void parallelFor(int jobs, int count, const std::function<void(int, int)>& fn, const std::function<void()>& tick) {
+  std::atomic<int> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::exception_ptr firstError;
+  auto work = [&](int worker) {
+    try {
+      for (int i = next++; i < count && !stop; i = next++) {
+        fn(worker, i);
+        if (tick) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          tick();
+        }
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!firstError) firstError = std::current_exception();
+      stop = true;
+    }
+  };
+  if (jobs == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> threads;
+    for (int j = 0; j < jobs; ++j) threads.emplace_back(work, j);
+    for (std::thread& t : threads) t.join();
+  }
+  if (firstError) std::rethrow_exception(firstError);
+}
+
+const Table* tableHolding(const Scene& scene, const Vector2& p) {
+  for (const Table& t : scene.tables) {
+    const Polygon outline = t.worldOutline();
+    if (containsPoint(outline, p)) return &t;
+  }
+  return nullptr;
+}
+
+// The edge of `table` whose inward normal (the RFS +dx, the yaw of a robot facing it) is closest
+// to `yaw`.
+TableEdge edgeFacing(const Table& table, double yaw) {
+  int best = 0;
+  double bestError = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < table.edgeCount(); ++i) {
+    const Vector2 n = tableEdge(table, i).inwardNormal();
+    const double error = std::fabs(normalizeAngle(std::atan2(n.y(), n.x()) - yaw));
+    if (error < bestError) {
+      bestError = error;
+      best = i;
+    }
+  }
+  return tableEdge(table, best);
+}
+
+// The manipulation time of the last episode: the MuJoCo runner's simulated time (its estimated
+// navigation time is left out: the drive legs replace it); other runners' duration.
+double manipulationSeconds(EpisodeRunner& runner, const EpisodeResult& result) {
+  if (const auto* mujoco = dynamic_cast<const MujocoEpisodeRunner*>(&runner)) return mujoco->lastTrace().simulatedS;
+  return result.durationS;
+}
+
+struct CaseInputs {
+  TwoObjectsCase summary;
+  std::array<Pose2, 2> cups;
+  const Table* table = nullptr;
+  std::string grasp;
+  // SEQUENTIAL: per step (in driving order) the cup index, arm, place, estimated leg.
+  std::array<int, 2> seqCup{0, 1};
+  std::array<Arm, 2> seqArm{Arm::Right, Arm::Left};
+  std::array<double, 2> seqLegS{0.0, 0.0};
+  std::array<Arm, 2> mergedArm{Arm::Right, Arm::Left};  // per cup
+  double mergedLegS = 0.0;
+};
+
+}  // namespace
+
+std::string_view toString(TwoObjectsStrategy s) {
+  switch (s) {
+    case TwoObjectsStrategy::Sequential: return "SEQUENTIAL";
+    case TwoObjectsStrategy::Merged: return "MERGED";
+    case TwoObjectsStrategy::Rule: return "RULE";
+    case TwoObjectsStrategy::Utility: return "UTILITY";
+  }
+  return "?";
+}
+
+std::string validateTwoObjectsConfig(const TwoObjectsConfig& c) {
+  if (c.type.empty()) return "type: must not be empty";
+  if (!c.first.isFinite()) return "first: not a finite pose";
+  if (!std::isfinite(c.secondYaw)) return "second_yaw: not a finite number";
+  if (!std::isfinite(c.direction.x()) || !std::isfinite(c.direction.y()) || std::fabs(c.direction.norm() - 1.0) > 1e-6)
+    return "direction: must be a unit vector";
+  if (c.distances.empty() || c.distances.size() > 100) return "distances: give 1 to 100 distances";
+  for (std::size_t i = 0; i < c.distances.size(); ++i)
+    if (!std::isfinite(c.distances[i]) || c.distances[i] <= 0.0 || c.distances[i] > 10.0)
+      return "distances[" + std::to_string(i) + "]: must be in (0, 10] m, got " + num(c.distances[i]);
+  if (!std::isfinite(c.sigmaPosition) || c.sigmaPosition < 0.0) return "sigma_position: must be >= 0, got " + num(c.sigmaPosition);
+  if (!std::isfinite(c.sigmaYaw) || c.sigmaYaw < 0.0) return "sigma_yaw: must be >= 0, got " + num(c.sigmaYaw);
+  if (!std::isfinite(c.wSuccess) || c.wSuccess < 0.0) return "task.w_success: must be >= 0, got " + num(c.wSuccess);
+  if (!std::isfinite(c.wTime) || c.wTime < 0.0) return "task.w_time: must be >= 0, got " + num(c.wTime);
+  if (!std::isfinite(c.manipulationS) || c.manipulationS < 0.0)
+    return "task.manipulation_s: must be >= 0, got " + num(c.manipulationS);
+  if (!std::isfinite(c.threshold) || c.threshold < 0.0 || c.threshold > 1.0)
+    return "task.two_object_threshold: must be in [0, 1], got " + num(c.threshold);
+  if (c.repetitions < 1 || c.repetitions > 100000) return "repetitions: must be in [1, 100000], got " + std::to_string(c.repetitions);
+  if (!std::isfinite(c.timeSigma) || c.timeSigma < 0.0 || c.timeSigma > 2.0)
+    return "time_sigma: must be in [0, 2], got " + num(c.timeSigma);
+  return "";
+}
+
+std::vector<TwoObjectsCell> summarizeTwoObjects(const std::vector<TwoObjectsCase>& cases,
+                                                const std::vector<TwoObjectsExecution>& executions) {
+  std::vector<TwoObjectsCell> out;
+  const int nd = static_cast<int>(cases.size());
+  // Per strategy: the executions it stands for.
+  auto uses = [&](TwoObjectsStrategy s, const TwoObjectsExecution& e) {
+    const TwoObjectsCase& c = cases[static_cast<std::size_t>(e.distance)];
+    switch (s) {
+      case TwoObjectsStrategy::Sequential: return !e.merged;
+      case TwoObjectsStrategy::Merged: return e.merged;
+      case TwoObjectsStrategy::Rule: return e.merged == c.ruleMerges;
+      case TwoObjectsStrategy::Utility: return e.merged == c.utilityMerges;
+    }
+    return false;
+  };
+  for (int d = 0; d <= nd; ++d) {
+    const int distance = d == nd ? -1 : d;
+    std::vector<double> sequentialTimes;
+    for (int k = 0; k < kTwoObjectsStrategies; ++k) {
+      const auto s = static_cast<TwoObjectsStrategy>(k);
+      TwoObjectsCell cell;
+      cell.distance = distance;
+      cell.strategy = s;
+      std::vector<double> times, successTimes;
+      long merged = 0;
+      for (const TwoObjectsExecution& e : executions) {
+        if ((distance >= 0 && e.distance != distance) || !uses(s, e) || !e.found) continue;
+        ++cell.executions;
+        times.push_back(e.seconds);
+        if (e.success) {
+          ++cell.successes;
+          successTimes.push_back(e.seconds);
+        }
+        if (e.merged) ++merged;
+      }
+      cell.interval = wilsonInterval(cell.successes, cell.executions);
+      const SampleMoments m = sampleMoments(times);
+      cell.meanS = m.mean;
+      cell.sdS = m.sd;
+      cell.meanSuccessS = sampleMoments(successTimes).mean;
+      cell.mergedFraction = cell.executions > 0 ? static_cast<double>(merged) / static_cast<double>(cell.executions) : kNan;
+      if (s == TwoObjectsStrategy::Sequential) sequentialTimes = times;
+      else cell.vsSequential = welchTTest(times, sequentialTimes);
+      out.push_back(cell);
+    }
+  }
+  return out;
+}
+
+TwoObjectsResults runTwoObjectsStudy(const Scene& baseScene, const ModelCatalog& catalog, const TwoObjectsConfig& config,
+                                     const EpisodeRunnerFactory& makeRunner, const TwoObjectsRunOptions& options) {
+  const std::string problem = validateTwoObjectsConfig(config);
+  if (!problem.empty()) {
+    const std::size_t colon = problem.find(": ");
+    throw InvalidInput("", "two_objects." + problem.substr(0, colon), colon == std::string::npos ? problem : problem.substr(colon + 2));
+  }
+  ARPLACE_REQUIRE(options.jobs >= 1 && options.jobs <= 1024, "jobs in [1, 1024]");
+  ARPLACE_REQUIRE(static_cast<bool>(makeRunner), "a runner factory");
+  if (!baseScene.putDown) throw InvalidInput("", "two_objects.scene", "the scene has no put_down pose (the plans end there)");
+  const std::vector<std::string>& grasps = catalog.graspsOf(config.type);
+  if (grasps.empty()) throw InvalidInput("", "two_objects.type", "type '" + config.type + "' unknown to the model catalog");
+  const Table* table = tableHolding(baseScene, config.first.translation());
+  if (table == nullptr) throw InvalidInput("", "two_objects.first", "the first cup is on no table of the scene");
+  const auto start = std::chrono::steady_clock::now();
+  const int nd = static_cast<int>(config.distances.size());
+  const int nr = config.repetitions;
+  std::vector<CaseInputs> inputs(static_cast<std::size_t>(nd));
+  for (int d = 0; d < nd; ++d) {
+    const Vector2 p = config.first.translation() + config.distances[static_cast<std::size_t>(d)] * config.direction;
+    if (tableHolding(baseScene, p) != table)
+      throw InvalidInput("", "two_objects.distances[" + std::to_string(d) + "]",
+                         "the second cup at (" + num(p.x()) + ", " + num(p.y()) + ") is not on the first cup's table '" + table->name + "'");
+  }
+
+  std::atomic<long> done{0};
+  const long total = static_cast<long>(nd) + static_cast<long>(nd) * nr;
+  const auto tick = [&] {
+    const long k = ++done;
+    if (options.progress) options.progress(k, total);
+  };
+
+  // Phase 1: the plans per distance (deterministic: the Monte-Carlo streams come from the scene
+  // seed and the object names).
+  parallelFor(options.jobs, nd, [&](int, int d) {
+    CaseInputs& in = inputs[static_cast<std::size_t>(d)];
+    TwoObjectsCase& c = in.summary;
+    c.distance = config.distances[static_cast<std::size_t>(d)];
+    const Vector2 p = config.first.translation() + c.distance * config.direction;
+    c.second = Pose2{p.x(), p.y(), normalizeAngle(config.secondYaw)};
+    in.cups = {config.first, c.second};
+    in.table = table;
+    in.grasp = grasps.front();
+    Scene scene = baseScene;
+    scene.objects.clear();
+    scene.failures.clear();
+    for (int k = 0; k < 2; ++k) {
+      SceneObject o;
+      o.name = k == 0 ? "cup1" : "cup2";
+      o.table = table->name;
+      o.position = in.cups[static_cast<std::size_t>(k)].translation();
+      o.yaw = in.cups[static_cast<std::size_t>(k)].yaw;
+      o.covariance = Matrix3::Zero();
+      o.covariance(0, 0) = o.covariance(1, 1) = config.sigmaPosition * config.sigmaPosition;
+      o.covariance(2, 2) = config.sigmaYaw * config.sigmaYaw;
+      o.types = {{config.type, 1.0}};
+      scene.objects.push_back(o);
+    }
+    scene.task.arms = {Arm::Right, Arm::Left};
+    scene.task.wSuccess = config.wSuccess;
+    scene.task.wTime = config.wTime;
+    scene.task.wEnergy = 0.0;
+    scene.task.manipulationSeconds = config.manipulationS;
+    scene.task.twoObjectThreshold = config.threshold;
+    AnswerOptions o;
+    o.diagnose = false;
+    o.plans = true;
+    const QueryAnswer answer = answerQuery(scene, catalog, {"cup1", "cup2"}, sceneGridGeometry(scene), o);
+    const TwoObjectPlans& plans = *answer.report.plans;
+    // SEQUENTIAL: the better of C and D (ties to C).
+    const PlanEvaluation& pc = plans.plan(PlanKind::C);
+    const PlanEvaluation& pd = plans.plan(PlanKind::D);
+    const PlanEvaluation* seq = nullptr;
+    if (pc.feasible && (!pd.feasible || pc.utility >= pd.utility)) seq = &pc;
+    else if (pd.feasible) seq = &pd;
+    const PlanEvaluation& pe = plans.plan(PlanKind::E);
+    c.p12 = plans.twoObjectP;
+    if (seq != nullptr) {
+      c.sequentialFound = true;
+      c.sequentialPlan = seq->kind;
+      c.sequentialArms = seq->arm;
+      c.pSequential = seq->p;
+      c.uSequential = seq->utility;
+      for (int k = 0; k < 2; ++k) {
+        const PlanStep& step = seq->steps[static_cast<std::size_t>(k)];
+        ARPLACE_REQUIRE(step.kind == PlanStepKind::Grasp && step.objects.size() == 1, "C/D start with two grasps");
+        in.seqCup[static_cast<std::size_t>(k)] = step.objects[0];
+        in.seqArm[static_cast<std::size_t>(k)] = step.arms[0];
+        in.seqLegS[static_cast<std::size_t>(k)] = step.driveSeconds;
+        c.sequentialPlaces[static_cast<std::size_t>(k)] = step.place;
+        c.predictedSequentialS += step.driveSeconds + step.manipulationSeconds;
+      }
+    }
+    if (pe.feasible) {
+      const PlanStep& step = pe.steps.front();
+      ARPLACE_REQUIRE(step.kind == PlanStepKind::GraspBoth, "E starts with grasping both");
+      c.mergedFound = true;
+      c.pMerged = pe.p;
+      c.uMerged = pe.utility;
+      in.mergedArm = pe.arm;
+      c.scheme = pe.arm[0] == Arm::Right ? GraspScheme::RL : GraspScheme::LR;
+      in.mergedLegS = step.driveSeconds;
+      c.mergedPlace = step.place;
+      c.predictedMergedS = step.driveSeconds + step.manipulationSeconds;
+    }
+    // The rule and the utility choice among C, D and E.
+    std::array<PlanEvaluation, kPlanCount> restricted = plans.plans;
+    for (PlanKind k : {PlanKind::A, PlanKind::B}) {
+      restricted[static_cast<std::size_t>(k)].feasible = false;
+      restricted[static_cast<std::size_t>(k)].utility = -std::numeric_limits<double>::infinity();
+    }
+    const std::optional<PlanKind> rule = selectByThreshold(restricted, plans.twoObjectP, config.threshold);
+    c.ruleMerges = rule && *rule == PlanKind::E;
+    c.utilityMerges = c.mergedFound && (!c.sequentialFound || c.uMerged > c.uSequential);
+  }, tick);
+
+  // Phase 2: the executions, one runner per worker.
+  std::vector<std::unique_ptr<EpisodeRunner>> runners;
+  for (int j = 0; j < options.jobs; ++j) runners.push_back(makeRunner());
+  TwoObjectsResults results;
+  results.jobs = options.jobs;
+  results.executions.resize(static_cast<std::size_t>(nd) * static_cast<std::size_t>(nr) * 2);
+  parallelFor(options.jobs, nd * nr, [&](int worker, int unit) {
+    EpisodeRunner& runner = *runners[static_cast<std::size_t>(worker)];
+    const int d = unit / nr, r = unit % nr;
+    const CaseInputs& in = inputs[static_cast<std::size_t>(d)];
+    Random rng(deriveSeed(config.seed, "two_objects/" + std::to_string(d) + "/" + std::to_string(r)));
+    const double z1 = rng.normal(), z2 = rng.normal();
+    const std::uint64_t seed1 = rng.next(), seed2 = rng.next();
+    auto grasp = [&](int cup, Arm arm, const Pose2& place, std::uint64_t seed, std::string& reason) {
+      const Pose2& object = in.cups[static_cast<std::size_t>(cup)];
+      const TableEdge edge = edgeFacing(*in.table, place.yaw);
+      const ObjectInRfs rfs = objectInEdgeFrame(edge, object.translation(), object.yaw, Matrix3::Zero());
+      const Pose2 commanded = rfs.rfs.frame.between(place);
+      EpisodeRequest request;
+      request.grasp = in.grasp;
+      request.object = config.type;
+      request.arm = arm;
+      request.objDx = rfs.dx;
+      request.objDpsi = rfs.dpsi;
+      request.robDx = commanded.x;
+      request.robDy = commanded.y;
+      request.robDpsi = commanded.yaw;
+      request.seed = seed;
+      const EpisodeResult result = runner.run(request);
+      reason = result.outcome == Outcome::Success ? "" : (result.reason.empty() ? std::string(toString(result.outcome)) : result.reason);
+      return std::pair{result.outcome == Outcome::Success, manipulationSeconds(runner, result)};
+    };
+    for (int m = 0; m < 2; ++m) {
+      TwoObjectsExecution& e = results.executions[(static_cast<std::size_t>(d) * static_cast<std::size_t>(nr) + static_cast<std::size_t>(r)) * 2 +
+                                                  static_cast<std::size_t>(m)];
+      e.distance = d;
+      e.repetition = r;
+      e.merged = m == 1;
+      e.found = e.merged ? in.summary.mergedFound : in.summary.sequentialFound;
+      if (!e.found) {
+        e.reasons = {"no_place", "no_place"};
+        e.seconds = kNan;
+        continue;
+      }
+      if (!e.merged) {
+        bool ok = true;
+        for (int k = 0; k < 2; ++k) {
+          const int cup = in.seqCup[static_cast<std::size_t>(k)];
+          const auto [success, seconds] = grasp(cup, in.seqArm[static_cast<std::size_t>(k)],
+                                                in.summary.sequentialPlaces[static_cast<std::size_t>(k)], k == 0 ? seed1 : seed2,
+                                                e.reasons[static_cast<std::size_t>(cup)]);
+          ok = ok && success;
+          e.graspS[static_cast<std::size_t>(cup)] = seconds;
+          e.legS[static_cast<std::size_t>(k)] = in.seqLegS[static_cast<std::size_t>(k)] * driveTimeFactor(config.timeSigma, k == 0 ? z1 : z2);
+        }
+        e.success = ok;
+        e.seconds = e.legS[0] + e.legS[1] + e.graspS[0] + e.graspS[1];
+      } else {
+        bool ok = true;
+        for (int cup = 0; cup < 2; ++cup) {
+          const auto [success, seconds] = grasp(cup, in.mergedArm[static_cast<std::size_t>(cup)], in.summary.mergedPlace, seed1,
+                                                e.reasons[static_cast<std::size_t>(cup)]);
+          ok = ok && success;
+          e.graspS[static_cast<std::size_t>(cup)] = seconds;
+        }
+        e.success = ok;
+        e.legS[0] = in.mergedLegS * driveTimeFactor(config.timeSigma, z1);
+        const double manipulation = in.summary.scheme == GraspScheme::RL ? std::max(e.graspS[0], e.graspS[1]) : e.graspS[0] + e.graspS[1];
+        e.seconds = e.legS[0] + manipulation;
+      }
+    }
+  }, tick);
+
+  for (const CaseInputs& in : inputs) results.cases.push_back(in.summary);
+  results.cells = summarizeTwoObjects(results.cases, results.executions);
+  results.wallS = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return results;
+}
+
+}  // namespace arplace
