@@ -227,7 +227,7 @@ BaseChoice arplacePlace(EdgeArplace& engine, const GeneralizedSuccessModel& mode
   const Grid& grid = engine.compute(problem);
   BaseChoice c;
   if (engine.validBoundaryCount() == 0 || grid.geometry().cellCount() == 0) return c;
-  const CellValue best = argmax(grid);
+  const CellValue best = argmaxDeepest(grid);
   if (!best.valid() || !(best.value > 0.0f)) return c;
   const Vector2 centre = grid.geometry().cellCentre(best.ix, best.iy);
   c.found = true;

@@ -104,6 +104,62 @@ CellValue argmax(const Grid& grid) {
   return best;
 }
 
+std::vector<float> depthInside(const Grid& grid, float level) {
+  const int w = grid.width();
+  const int h = grid.height();
+  const std::span<const float> d = grid.data();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  const float diagonal = std::sqrt(2.0f);
+  std::vector<float> depth(d.size(), 0.0f);
+  for (std::size_t i = 0; i < d.size(); ++i) depth[i] = (d[i] >= level) ? kInf : 0.0f;  // NaN: below
+  // Two-pass chamfer transform; a neighbour outside the grid is at distance 0.
+  const auto at = [&](int ix, int iy) { return (ix < 0 || ix >= w || iy < 0 || iy >= h) ? 0.0f : depth[iy * w + ix]; };
+  for (int iy = 0; iy < h; ++iy)
+    for (int ix = 0; ix < w; ++ix) {
+      float& v = depth[iy * w + ix];
+      if (v == 0.0f) continue;
+      v = std::min({v, at(ix - 1, iy) + 1.0f, at(ix, iy - 1) + 1.0f, at(ix - 1, iy - 1) + diagonal,
+                    at(ix + 1, iy - 1) + diagonal});
+    }
+  for (int iy = h - 1; iy >= 0; --iy)
+    for (int ix = w - 1; ix >= 0; --ix) {
+      float& v = depth[iy * w + ix];
+      if (v == 0.0f) continue;
+      v = std::min({v, at(ix + 1, iy) + 1.0f, at(ix, iy + 1) + 1.0f, at(ix + 1, iy + 1) + diagonal,
+                    at(ix - 1, iy + 1) + diagonal});
+    }
+  return depth;
+}
+
+std::size_t deepestOf(const Grid& grid, float level, std::span<const std::size_t> candidates) {
+  ARPLACE_REQUIRE(!candidates.empty(), "at least one candidate cell");
+  const std::span<const float> d = grid.data();
+  for (const std::size_t c : candidates) {
+    ARPLACE_REQUIRE(c < d.size(), "candidate cell outside the grid");
+    ARPLACE_REQUIRE(d[c] >= level, "candidate cell below the level");
+  }
+  if (candidates.size() == 1) return candidates.front();
+  const std::vector<float> depth = depthInside(grid, level);
+  std::size_t best = candidates.front();
+  for (const std::size_t c : candidates)
+    if (depth[c] > depth[best]) best = c;
+  return best;
+}
+
+CellValue argmaxDeepest(const Grid& grid) {
+  CellValue best = argmax(grid);
+  if (!best.valid()) return best;
+  const std::span<const float> d = grid.data();
+  std::vector<std::size_t> tied;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i] == best.value) tied.push_back(i);
+  const std::size_t i = deepestOf(grid, best.value, tied);
+  const auto w = static_cast<std::size_t>(grid.width());
+  best.ix = static_cast<int>(i % w);
+  best.iy = static_cast<int>(i / w);
+  return best;
+}
+
 void maxInto(Grid& acc, const Grid& other) {
   requireSameGeometry(acc, other);
   float* a = acc.data().data();

@@ -213,7 +213,7 @@ BestPlace bestPlace(const ObjectArplace& arplace) { return bestPlace(arplace.pro
 BestPlace bestPlace(const Grid& probability, const ObjectArplace& arplace) {
   ARPLACE_REQUIRE(probability.geometry() == arplace.probability.geometry(), "grid must be on the ARPlace's cells");
   BestPlace best;
-  const CellValue cell = argmax(probability);
+  const CellValue cell = argmaxDeepest(probability);
   if (!cell.valid() || cell.value <= 0.0f) return best;
   const Vector2 c = probability.geometry().cellCentre(cell.ix, cell.iy);
   best.found = true;

@@ -147,7 +147,7 @@ QueryAnswer answerQuery(const Scene& scene, const ModelCatalog& catalog, const s
   if (pu) {
     if (pu->byUtility.found) chosen = Index2(pu->byUtility.ix, pu->byUtility.iy);
   } else {
-    const CellValue m = argmax(p.probability);
+    const CellValue m = argmaxDeepest(p.probability);
     if (m.valid() && m.value > 0.0f) chosen = Index2(m.ix, m.iy);
   }
   std::optional<std::size_t> bestCell;

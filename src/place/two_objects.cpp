@@ -70,7 +70,7 @@ TwoObjectBest bestTwoObjectPlace(const Grid& probability, const TwoObjectArplace
   const GridGeometry& geo = probability.geometry();
   ARPLACE_REQUIRE(geo == two.probability.geometry(), "grid must be on the two-object ARPlace's cells");
   TwoObjectBest best;
-  const CellValue cell = argmax(probability);
+  const CellValue cell = argmaxDeepest(probability);
   if (!cell.valid() || cell.value <= 0.0f) return best;
   const std::size_t i = geo.linearIndex(cell.ix, cell.iy);
   if (two.scheme[i] == GraspScheme::None) return best;

@@ -3,9 +3,11 @@
 #include "arplace/error.hpp"
 #include "arplace/utility/passability.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace arplace {
 namespace {
@@ -65,6 +67,27 @@ void requireInputs(const Grid& utility, const Grid& probability, const Grid& sec
   if (requiredYaw != nullptr) requireSame(utility, *requiredYaw, "utility and yaw grids must have the same geometry");
 }
 
+// A cell that ties with the best so far on the selector's keys, with its travel time.
+struct Tied {
+  std::size_t index;
+  float seconds;
+};
+
+// The ties of the selectors below: the cell deepest inside {p >= level} (argmaxDeepest's rule,
+// grid.hpp: the most room for a robot that misses the cell a little), then the shorter drive, then
+// row-major order (`tied` is in row-major order).
+std::size_t breakTies(const Grid& probability, float level, const std::vector<Tied>& tied) {
+  if (tied.size() == 1) return tied.front().index;
+  const std::vector<float> depth = depthInside(probability, level);
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < tied.size(); ++k) {
+    const float d = depth[tied[k].index];
+    const float bd = depth[tied[best].index];
+    if (d > bd || (d == bd && tied[k].seconds < tied[best].seconds)) best = k;
+  }
+  return tied[best].index;
+}
+
 }  // namespace
 
 void validateEnergyModel(const EnergyModel& model, std::string_view source) {
@@ -122,30 +145,36 @@ Grid utilityGrid(const Grid& probability, const Grid& seconds, const Grid* joule
 PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Grid& seconds, const Grid* joules,
                           const Grid* requiredYaw) {
   requireInputs(utility, probability, seconds, joules, requiredYaw);
-  int bx = -1, by = -1;
-  float bu = 0.0f, bp = 0.0f, bt = 0.0f;
-  for (int iy = 0; iy < utility.height(); ++iy) {
-    for (int ix = 0; ix < utility.width(); ++ix) {
-      const float u = utility.at(ix, iy);
-      if (!std::isfinite(u)) continue;
-      const float p = probability.at(ix, iy);
-      const float t = seconds.at(ix, iy);
-      const bool better = bx < 0 || u > bu || (u == bu && (p > bp || (p == bp && t < bt)));
-      if (better) {
-        bx = ix;
-        by = iy;
-        bu = u;
-        bp = p;
-        bt = t;
-      }
+  const std::span<const float> u = utility.data();
+  const std::span<const float> p = probability.data();
+  const std::span<const float> t = seconds.data();
+  std::vector<Tied> tied;
+  float bu = 0.0f, bp = 0.0f;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (!std::isfinite(u[i])) continue;
+    if (tied.empty() || u[i] > bu || (u[i] == bu && p[i] > bp)) {
+      tied.clear();
+      bu = u[i];
+      bp = p[i];
     }
+    if (u[i] == bu && p[i] == bp) tied.push_back({i, t[i]});
   }
-  if (bx < 0) return {};
-  return describe(bx, by, utility, probability, seconds, joules, requiredYaw);
+  if (tied.empty()) return {};
+  const std::size_t i = breakTies(probability, bp, tied);
+  const int w = utility.width();
+  return describe(static_cast<int>(i % w), static_cast<int>(i / w), utility, probability, seconds, joules, requiredYaw);
 }
 
 PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
                               const TaskWeights& weights, const EnergyModel& energy) {
+  double unused = 0.0;
+  return bestByUtilityFrom(field, probability, requiredYaw, weights, energy, unused);
+}
+
+PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                              const TaskWeights& weights, const EnergyModel& energy, double& pMaxLater) {
+  pMaxLater = 0.0;
+  const double exactUpTo = field.exactUpTo();
   requireWeights(weights);
   requireSame(probability, requiredYaw, "probability and required-yaw grids must have the same geometry");
   ARPLACE_REQUIRE(field.geometry() == probability.geometry(), "travel-time field and probability grid must match");
@@ -153,61 +182,80 @@ PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probabil
                   "charge power must be > 0 when w_energy > 0");
   // The same float roundings as costGridsInto, energyGrid and utilityGrid, the same order and
   // ties as bestByUtility; cells with p <= 0 have u = -inf there and are skipped here.
-  PlaceChoice best;
-  float bu = 0.0f, bp = 0.0f, bt = 0.0f;
+  struct Candidate {
+    int ix, iy;
+    float yaw, u, p, t, e;
+  };
+  std::vector<Candidate> candidates;  // the cells that tie on (u, p) with the best so far
+  std::vector<Tied> tied;
+  float bu = 0.0f, bp = 0.0f;
+  const int w = probability.width();
+  FinalTurns turns = field.finalTurns(0.0);  // the turns of the last yaw seen (a grid has few yaws)
   for (int iy = 0; iy < probability.height(); ++iy) {
-    for (int ix = 0; ix < probability.width(); ++ix) {
+    for (int ix = 0; ix < w; ++ix) {
       const float p = probability.at(ix, iy);
       if (!(p > 0.0f)) continue;
       const float yaw = requiredYaw.at(ix, iy);
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
-      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, yaw);
+      if (!std::isnan(yaw) && static_cast<double>(yaw) != turns.yaw) turns = field.finalTurns(yaw);
+      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns);
+      if (!(c.seconds <= exactUpTo)) pMaxLater = std::max(pMaxLater, static_cast<double>(p));
       const float t = static_cast<float>(c.seconds);
       const TravelCost rounded{t, static_cast<float>(c.metres), static_cast<float>(c.radians)};
       const float e = static_cast<float>(placeEnergy(rounded, energy));
       const float u = static_cast<float>(utilityUnchecked(p, t, e, weights, energy.chargeWatts));
       if (!std::isfinite(u)) continue;
-      const bool better = !best.found || u > bu || (u == bu && (p > bp || (p == bp && t < bt)));
-      if (!better) continue;
-      bu = u;
-      bp = p;
-      bt = t;
-      const Vector2 centre = probability.geometry().cellCentre(ix, iy);
-      best.found = true;
-      best.ix = ix;
-      best.iy = iy;
-      best.x = centre.x();
-      best.y = centre.y();
-      best.yaw = yaw;
-      best.utility = u;
-      best.p = p;
-      best.seconds = t;
-      best.joules = e;
+      if (candidates.empty() || u > bu || (u == bu && p > bp)) {
+        candidates.clear();
+        tied.clear();
+        bu = u;
+        bp = p;
+      }
+      if (u == bu && p == bp) {
+        tied.push_back({static_cast<std::size_t>(iy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(ix), t});
+        candidates.push_back({ix, iy, yaw, u, p, t, e});
+      }
     }
   }
+  PlaceChoice best;
+  if (candidates.empty()) return best;
+  const std::size_t chosen = breakTies(probability, bp, tied);
+  const Candidate* c = &candidates.front();
+  for (std::size_t k = 0; k < tied.size(); ++k)
+    if (tied[k].index == chosen) c = &candidates[k];
+  const Vector2 centre = probability.geometry().cellCentre(c->ix, c->iy);
+  best.found = true;
+  best.ix = c->ix;
+  best.iy = c->iy;
+  best.x = centre.x();
+  best.y = centre.y();
+  best.yaw = c->yaw;
+  best.utility = c->u;
+  best.p = c->p;
+  best.seconds = c->t;
+  best.joules = c->e;
   return best;
 }
 
 PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
                               const Grid* joules, const Grid* requiredYaw) {
   requireInputs(utility, probability, seconds, joules, requiredYaw);
-  int bx = -1, by = -1;
-  float bp = 0.0f, bt = 0.0f;
-  for (int iy = 0; iy < probability.height(); ++iy) {
-    for (int ix = 0; ix < probability.width(); ++ix) {
-      const float p = probability.at(ix, iy);
-      if (!(p > 0.0f)) continue;
-      const float t = seconds.at(ix, iy);
-      if (bx < 0 || p > bp || (p == bp && t < bt)) {
-        bx = ix;
-        by = iy;
-        bp = p;
-        bt = t;
-      }
+  const std::span<const float> p = probability.data();
+  const std::span<const float> t = seconds.data();
+  std::vector<Tied> tied;
+  float bp = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p[i] > 0.0f)) continue;
+    if (tied.empty() || p[i] > bp) {
+      tied.clear();
+      bp = p[i];
     }
+    if (p[i] == bp) tied.push_back({i, t[i]});
   }
-  if (bx < 0) return {};
-  return describe(bx, by, utility, probability, seconds, joules, requiredYaw);
+  if (tied.empty()) return {};
+  const std::size_t i = breakTies(probability, bp, tied);
+  const int w = probability.width();
+  return describe(static_cast<int>(i % w), static_cast<int>(i / w), utility, probability, seconds, joules, requiredYaw);
 }
 
 Grid requiredYawGrid(const ObjectArplace& arplace) {

@@ -80,6 +80,24 @@ struct CellValue {
 /// Argmax over all cells; invalid for an empty grid. NaN cells are ignored.
 CellValue argmax(const Grid& grid);
 
+/// How deep each cell lies inside the region {value >= level}: the chamfer distance in cells (1
+/// per straight step, sqrt(2) per diagonal step) from the cell's centre to the nearest cell below
+/// the level, NaN or outside the grid; 0 for cells that are not in the region. A cell of the region
+/// on the grid's rim has depth 1 (the outside counts as below the level: nothing is known there).
+std::vector<float> depthInside(const Grid& grid, float level);
+
+/// The candidate (linear cell index) that lies deepest inside {value >= level} (depthInside);
+/// ties go to the first candidate. Every candidate must be in the region.
+/// @throws PreconditionError for no candidates, an index outside the grid or a cell below the level
+std::size_t deepestOf(const Grid& grid, float level, std::span<const std::size_t> candidates);
+
+/// Argmax whose ties go to the tied cell deepest inside the plateau {value >= max} (deepestOf),
+/// then to the first in row-major order. On a plateau of equal values this is the cell with the
+/// most room around it: a robot that misses it by a little still stands on the plateau, where the
+/// first cell in row-major order lies on the plateau's rim. Equal to argmax when the maximum is
+/// unique. Invalid for an empty grid or one of NaNs only.
+CellValue argmaxDeepest(const Grid& grid);
+
 /// acc = max(acc, other) per cell. @throws PreconditionError if the geometries differ.
 void maxInto(Grid& acc, const Grid& other);
 /// acc = max(acc, other) per cell, and labels[cell] = label where other is strictly larger.

@@ -71,7 +71,8 @@ RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw
 ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
                                    const GridGeometry& world, const QueryOptions& options = {});
 
-/// The best cell of a probability grid with its source.
+/// The best cell of a probability grid with its source. Ties (a plateau of equal p) go to the tied
+/// cell deepest inside the plateau (grid.hpp argmaxDeepest), then to row-major order.
 struct BestPlace {
   bool found = false;   ///< false when every cell is 0
   double x = 0.0, y = 0.0, yaw = 0.0;

@@ -56,6 +56,7 @@ struct TwoObjectBest {
   double pFirst = 0.0;               ///< the first object's factor at that cell (its arm, direction)
   double pSecond = 0.0;
 };
+/// The highest cell of `probability`; ties to the deepest inside the plateau (argmaxDeepest).
 /// @throws PreconditionError if the geometries differ
 TwoObjectBest bestTwoObjectPlace(const Grid& probability, const TwoObjectArplace& two, const ObjectArplace& first,
                                  const ObjectArplace& second);

@@ -68,8 +68,10 @@ struct PlaceChoice {
 };
 
 /// (x_u*, y_u*) of eq. 6.3: the cell of largest finite utility; ties go to the higher p, then to the
-/// shorter travel time, then to the first cell in row-major order. `joules` and `requiredYaw` may
-/// be nullptr. @throws PreconditionError if the geometries differ
+/// cell deepest inside the region of at least that p (grid.hpp depthInside: the most room for a
+/// robot that misses the cell a little; with w_T = 0 a plateau of p = 1 would otherwise be
+/// decided on its rim), then to the shorter travel time, then to the first cell in row-major
+/// order. `joules` and `requiredYaw` may be nullptr. @throws PreconditionError if the geometries differ
 PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Grid& seconds, const Grid* joules,
                           const Grid* requiredYaw);
 /// bestByUtility for a probability grid seen from one travel-time field, visiting only the cells with
@@ -82,7 +84,14 @@ PlaceChoice bestByUtility(const Grid& utility, const Grid& probability, const Gr
 PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
                               const TaskWeights& weights, const EnergyModel& energy);
 
-/// The cell of largest p > 0 (ties to the shorter travel time, then row-major), with its utility.
+/// bestByUtilityFrom that also reports the highest p among the cells with p > 0 whose travel cost
+/// on `field` is later than field.exactUpTo() (+inf included; 0 when there is none): on a field of
+/// TravelTimePlanner::computeUpTo, the cells whose utility is not known yet.
+PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                              const TaskWeights& weights, const EnergyModel& energy, double& pMaxLater);
+
+/// The cell of largest p > 0 (ties to the deepest inside the plateau as bestByUtility, then to the
+/// shorter travel time, then row-major), with its utility.
 PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
                               const Grid* joules, const Grid* requiredYaw);
 

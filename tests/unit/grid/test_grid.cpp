@@ -134,6 +134,72 @@ TEST(Grid, ArgmaxTiesGoToFirstRowMajorAndNanIsIgnored) {
   EXPECT_EQ(m.iy, 0);
 }
 
+TEST(Grid, DepthInsideIsTheChamferDistanceToTheNearestCellBelowTheLevel) {
+  // A 7 x 5 region of 1 inside a 9 x 7 grid of 0; one NaN hole at (3, 3).
+  Grid g(makeGeometry(0, 0, 1, 9, 7), 0.0f);
+  for (int iy = 1; iy <= 5; ++iy)
+    for (int ix = 1; ix <= 7; ++ix) g.at(ix, iy) = 1.0f;
+  g.at(3, 3) = std::nanf("");
+  const std::vector<float> d = depthInside(g, 1.0f);
+  const auto at = [&](int ix, int iy) { return d[static_cast<std::size_t>(iy * 9 + ix)]; };
+  EXPECT_EQ(at(0, 0), 0.0f);  // below the level
+  EXPECT_EQ(at(3, 3), 0.0f);  // NaN counts as below
+  EXPECT_FLOAT_EQ(at(1, 1), 1.0f);
+  EXPECT_FLOAT_EQ(at(2, 2), std::sqrt(2.0f));  // diagonal to the hole
+  EXPECT_FLOAT_EQ(at(6, 3), 2.0f);   // two straight steps from the right border of the region
+  EXPECT_FLOAT_EQ(at(5, 3), 2.0f);   // two steps from the hole
+  EXPECT_FLOAT_EQ(at(6, 2), 2.0f);
+  // The region touching the grid's rim: the outside counts as below.
+  Grid full(makeGeometry(0, 0, 1, 5, 5), 2.0f);
+  const std::vector<float> f = depthInside(full, 2.0f);
+  EXPECT_FLOAT_EQ(f[0], 1.0f);
+  EXPECT_FLOAT_EQ(f[2 * 5 + 2], 3.0f);
+  EXPECT_FLOAT_EQ(f[1 * 5 + 2], 2.0f);
+  // A lower level takes in more cells.
+  EXPECT_GT(depthInside(g, 0.0f)[static_cast<std::size_t>(1 * 9 + 1)], 1.0f);
+}
+
+TEST(Grid, ArgmaxDeepestPicksTheCentreOfAPlateauAndEqualsArgmaxForAUniqueMaximum) {
+  Grid g(makeGeometry(0, 0, 1, 10, 8), 0.2f);
+  for (int iy = 2; iy <= 6; ++iy)
+    for (int ix = 1; ix <= 5; ++ix) g.at(ix, iy) = 1.0f;  // a 5 x 5 plateau, centre (3, 4)
+  const CellValue first = argmax(g);
+  EXPECT_EQ(first.ix, 1);
+  EXPECT_EQ(first.iy, 2);
+  const CellValue deep = argmaxDeepest(g);
+  EXPECT_EQ(deep.ix, 3);
+  EXPECT_EQ(deep.iy, 4);
+  EXPECT_EQ(deep.value, 1.0f);
+  // A unique maximum elsewhere wins whatever the plateau.
+  g.at(8, 7) = 1.5f;
+  const CellValue unique = argmaxDeepest(g);
+  EXPECT_EQ(unique.ix, 8);
+  EXPECT_EQ(unique.iy, 7);
+  // Equally deep ties go to row-major order: two separate 3 x 3 plateaus.
+  Grid two(makeGeometry(0, 0, 1, 9, 5), 0.0f);
+  for (int iy = 1; iy <= 3; ++iy)
+    for (int ix : {1, 2, 3, 5, 6, 7}) two.at(ix, iy) = 1.0f;
+  const CellValue t = argmaxDeepest(two);
+  EXPECT_EQ(t.ix, 2);
+  EXPECT_EQ(t.iy, 2);
+  EXPECT_FALSE(argmaxDeepest(Grid()).valid());
+  Grid allNan(makeGeometry(0, 0, 1, 2, 2), std::nanf(""));
+  EXPECT_FALSE(argmaxDeepest(allNan).valid());
+}
+
+TEST(Grid, DeepestOfChecksItsCandidates) {
+  Grid g(makeGeometry(0, 0, 1, 3, 3), 1.0f);
+  g.at(0, 0) = 0.0f;
+  const std::vector<std::size_t> none;
+  EXPECT_THROW(deepestOf(g, 1.0f, none), PreconditionError);
+  const std::vector<std::size_t> below{0};
+  EXPECT_THROW(deepestOf(g, 1.0f, below), PreconditionError);
+  const std::vector<std::size_t> outside{9};
+  EXPECT_THROW(deepestOf(g, 1.0f, outside), PreconditionError);
+  const std::vector<std::size_t> some{1, 4, 8};
+  EXPECT_EQ(deepestOf(g, 1.0f, some), 4u);
+}
+
 TEST(Grid, AlgebraPerCell) {
   const GridGeometry geo = makeGeometry(0, 0, 0.5, 3, 2);
   Grid a(geo), b(geo);

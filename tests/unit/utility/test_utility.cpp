@@ -205,6 +205,27 @@ TEST(UtilityGrid, TiesGoToTheHigherProbabilityThenTheShorterDrive) {
   EXPECT_EQ(bestByUtility(u, p, t, nullptr, nullptr).ix, 2);
 }
 
+TEST(UtilityGrid, OnAPlateauWithoutTimeTheChoiceIsTheCellDeepestInsideIt) {
+  // A 5 x 5 plateau of p = 1 in a 9 x 7 grid of p = 0.5; the robot comes from the left, so the
+  // nearest plateau cell is on its rim. With w_T = 0 the place must not be decided by the drive.
+  const GridGeometry g = GridGeometry::covering(0, 0, 0.45, 0.35, 0.05);  // 9 x 7
+  Grid p(g, 0.5f), t(g);
+  for (int iy = 0; iy < 7; ++iy)
+    for (int ix = 0; ix < 9; ++ix) t.at(ix, iy) = 10.0f + static_cast<float>(ix);
+  for (int iy = 1; iy <= 5; ++iy)
+    for (int ix = 2; ix <= 6; ++ix) p.at(ix, iy) = 1.0f;
+  const Grid u = utilityGrid(p, t, nullptr, weights(30.0, 0.0), EnergyModel{});
+  const PlaceChoice byU = bestByUtility(u, p, t, nullptr, nullptr);
+  EXPECT_EQ(byU.ix, 4);
+  EXPECT_EQ(byU.iy, 3);
+  const PlaceChoice byP = bestByProbability(u, p, t, nullptr, nullptr);
+  EXPECT_EQ(byP.ix, 4);
+  EXPECT_EQ(byP.iy, 3);
+  // With time, the shorter drive wins: it lowers u.
+  const Grid ut = utilityGrid(p, t, nullptr, weights(30.0, 0.1), EnergyModel{});
+  EXPECT_EQ(bestByUtility(ut, p, t, nullptr, nullptr).ix, 2);
+}
+
 TEST(RequiredYaw, FromTheArplaceSources) {
   ObjectArplace a;
   a.probability = Grid(GridGeometry::covering(0, 0, 0.15, 0.05, 0.05), 0.0f);
