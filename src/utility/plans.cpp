@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 
 namespace arplace {
@@ -65,23 +66,206 @@ void checkTask(const TaskWeights& t) {
                        "must be in [0, 1], got " + std::to_string(t.twoObjectThreshold));
 }
 
+bool samePose(const Pose2& a, const Pose2& b) { return a.x == b.x && a.y == b.y && a.yaw == b.yaw; }
+
+bool sameMotion(const MotionModel& a, const MotionModel& b) {
+  return a.forwardSpeed == b.forwardSpeed && a.backwardSpeed == b.backwardSpeed && a.turnLeftSpeed == b.turnLeftSpeed &&
+         a.turnRightSpeed == b.turnRightSpeed;
+}
+
+}  // namespace
+
+// The cache's bookkeeping (a friend of PlanFieldCache).
+struct PlanFieldAccess {
+  // Empties the cache unless it was filled for this mask, motion model and put-down pose.
+  static void prepare(PlanFieldCache& c, const PlanWorld& w) {
+    const std::span<const float> mask = w.blocked.data();
+    const bool same = c.filled_ && c.geometry_ == w.blocked.geometry() && sameMotion(c.motion_, w.motion) &&
+                      samePose(c.putDown_, w.putDown) &&
+                      std::equal(mask.begin(), mask.end(), c.blocked_.begin(), c.blocked_.end());
+    if (same) return;
+    c.clear();
+    c.filled_ = true;
+    c.geometry_ = w.blocked.geometry();
+    c.blocked_.assign(mask.begin(), mask.end());
+    c.motion_ = w.motion;
+    c.putDown_ = w.putDown;
+  }
+
+  // The field from `start` if the cache holds one (complete or not), else null.
+  static std::shared_ptr<const TravelTimeField> lookup(PlanFieldCache& c, const Pose2& start) {
+    for (const PlanFieldCache::Entry& e : c.fromPlaces_)
+      if (samePose(e.start, start)) return e.field;
+    return nullptr;
+  }
+
+  // Keeps `f` as the field from `start` (replacing one from the same start; the oldest goes when full).
+  static void store(PlanFieldCache& c, const Pose2& start, std::shared_ptr<TravelTimeField> f) {
+    if (c.capacity_ == 0) return;
+    for (PlanFieldCache::Entry& e : c.fromPlaces_)
+      if (samePose(e.start, start)) {
+        c.recycle(std::move(e.field));
+        e.field = std::move(f);
+        return;
+      }
+    if (c.fromPlaces_.size() >= c.capacity_) {
+      c.recycle(std::move(c.fromPlaces_.front().field));
+      c.fromPlaces_.erase(c.fromPlaces_.begin());
+    }
+    c.fromPlaces_.push_back({start, std::move(f)});
+  }
+
+  // A field to run into: a spare one (its buffers already allocated) or a new one.
+  static std::shared_ptr<TravelTimeField> acquire(PlanFieldCache& c) {
+    if (c.spare_.empty()) return std::make_shared<TravelTimeField>();
+    std::shared_ptr<TravelTimeField> f = std::move(c.spare_.back());
+    c.spare_.pop_back();
+    return f;
+  }
+
+  static void count(PlanFieldCache& c, bool hit) { ++(hit ? c.hits_ : c.misses_); }
+
+  template <class Make>
+  static std::shared_ptr<TravelTimeField> putDown(PlanFieldCache& c, bool backwards, Make&& make) {
+    std::shared_ptr<TravelTimeField>& slot = backwards ? c.toPutDown_ : c.fromPutDown_;
+    count(c, slot != nullptr);
+    if (!slot) slot = make();
+    return slot;
+  }
+};
+
+void PlanFieldCache::recycle(std::shared_ptr<TravelTimeField>&& f) {
+  if (f && f.use_count() == 1 && spare_.size() < capacity_ + 2) spare_.push_back(std::move(f));
+  f.reset();
+}
+
+void PlanFieldCache::clear() {
+  filled_ = false;
+  blocked_.clear();
+  recycle(std::move(toPutDown_));
+  recycle(std::move(fromPutDown_));
+  for (Entry& e : fromPlaces_) recycle(std::move(e.field));
+  fromPlaces_.clear();
+}
+
+std::size_t PlanFieldCache::size() const {
+  return fromPlaces_.size() + (toPutDown_ ? 1 : 0) + (fromPutDown_ ? 1 : 0);
+}
+
+namespace {
+
 struct Evaluator {
   Evaluator(const PlanWorld& w, TravelTimePlanner& p) : world(w), planner(p) {}
 
   const PlanWorld& world;
   TravelTimePlanner& planner;
+  PlanFieldCache* cache = nullptr;
   int runs = 0;
   const TravelTimeField* fromRobot = nullptr;
-  const TravelTimeField* fromPutDown = nullptr;  // &toPutDown when the model is its own reversal
-  TravelTimeField fromPutDownOwn;
-  TravelTimeField toPutDown;  // reversed model, started at the put-down pose
+  std::shared_ptr<const TravelTimeField> toPutDownField;    // reversed model, started at the put-down pose
+  std::shared_ptr<const TravelTimeField> fromPutDownField;  // = toPutDownField when the model is its own reversal
+  const TravelTimeField* toPutDown = nullptr;
+  const TravelTimeField* fromPutDown = nullptr;
   bool putDownBlocked = false;
   Index2 putDownCell = Index2(-1, -1);
 
-  TravelTimeField run(const Pose2& start, const MotionModel& model) {
-    TravelTimeField f;
-    planner.compute(world.blocked, start, model, f);
+  std::shared_ptr<TravelTimeField> newField() {
+    return cache != nullptr ? PlanFieldAccess::acquire(*cache) : std::make_shared<TravelTimeField>();
+  }
+
+  std::shared_ptr<TravelTimeField> run(const Pose2& start, const MotionModel& model) {
+    std::shared_ptr<TravelTimeField> f = newField();
+    planner.compute(world.blocked, start, model, *f);
     ++runs;
+    return f;
+  }
+
+  // A complete forward run from a grasp place (from the cache when it holds one from that pose).
+  std::shared_ptr<const TravelTimeField> runFromPlace(const Pose2& start) {
+    if (cache != nullptr) {
+      std::shared_ptr<const TravelTimeField> f = PlanFieldAccess::lookup(*cache, start);
+      PlanFieldAccess::count(*cache, f && f->complete());
+      if (f && f->complete()) return f;
+    }
+    std::shared_ptr<TravelTimeField> f = run(start, world.motion);
+    if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
+    return f;
+  }
+
+  // Is `c`, chosen on a field exact up to `limit`, the choice a complete field would give? A cell
+  // whose cost on the field is later than the limit truly is (its cost is exact, or an upper bound
+  // of a later time), so its u < pLater w_S - w_T limit, pLater the highest p of those cells (in the
+  // float roundings of bestByUtilityFrom: t >= float(limit), and the energy term only lowers u).
+  // When the chosen cell is exact and beats that bound, no later cell can beat or tie it.
+  bool certified(const PlaceChoice& c, const GraspPlaceGrid& g, const TravelTimeField& field, double pLater) const {
+    if (field.complete() || pLater == 0.0) return true;
+    if (!c.found || !(world.task.wTime > 0.0)) return false;
+    const double yaw = g.requiredYaw.at(c.ix, c.iy);
+    const TravelCost exact = std::isnan(yaw) ? field.costAnyYaw(c.ix, c.iy) : field.costTo(c.ix, c.iy, yaw);
+    if (!(exact.seconds <= field.exactUpTo())) return false;
+    const double limit = static_cast<float>(field.exactUpTo());
+    const float bound = static_cast<float>(pLater * world.task.wSuccess - world.task.wTime * limit);
+    return c.utility > bound;
+  }
+
+  PlaceChoice chooseOn(const GraspPlaceGrid& g, const TravelTimeField& field, double& pLater) const {
+    return bestByUtilityFrom(field, g.probability, g.requiredYaw, world.task, world.energy, pLater);
+  }
+
+  // The utility-best cell of `g` seen from the grasp place `start`, and the field it was chosen on.
+  // The Dijkstra run from the place goes only as far as certified() needs (typically a fraction of
+  // the grid), resumed with a later limit when the best cell so far is not yet certain; the choice
+  // is the one a complete run gives, bit for bit.
+  //
+  // Branch and bound: with `giveUpBelow` finite the caller needs the choice only if its plan can
+  // reach that utility, the plan's utility being at most `planOffset` + the chosen cell's utility
+  // (oneAfterOther). When no cell, found or later, can lift it there, the search stops and the
+  // result is null (`c` not found).
+  std::shared_ptr<const TravelTimeField> chooseFromPlace(const Pose2& start, const GraspPlaceGrid& g, PlaceChoice& c,
+                                                         double giveUpBelow = -kInf, double planOffset = 0.0) {
+    double pLater = 0.0;
+    const double wT = world.task.wTime;
+    const auto hopeless = [&](const TravelTimeField& f) {
+      if (!(giveUpBelow > -kInf) || !(wT > 0.0)) return false;
+      const double later = pLater > 0.0 ? pLater * world.task.wSuccess - wT * f.exactUpTo() : -kInf;
+      const double best = std::max(c.found ? c.utility : -kInf, later);
+      return planOffset + best < giveUpBelow - 1e-3;  // a margin far above the float roundings of u
+    };
+    if (cache != nullptr) {
+      std::shared_ptr<const TravelTimeField> f = PlanFieldAccess::lookup(*cache, start);
+      if (f) {
+        c = chooseOn(g, *f, pLater);
+        const bool hit = certified(c, g, *f, pLater) || hopeless(*f);
+        PlanFieldAccess::count(*cache, hit);
+        if (hit && !certified(c, g, *f, pLater)) {
+          c = PlaceChoice{};
+          return nullptr;
+        }
+        if (hit) return f;
+      } else {
+        PlanFieldAccess::count(*cache, false);
+      }
+    }
+    constexpr double kFirstLimit = 20.0;  // [s]; later limits follow from the bound
+    double limit = wT > 0.0 ? kFirstLimit : kInf;
+    std::shared_ptr<TravelTimeField> f = newField();
+    planner.computeUpTo(world.blocked, start, world.motion, limit, *f);
+    ++runs;
+    while (true) {
+      c = chooseOn(g, *f, pLater);
+      if (certified(c, g, *f, pLater)) break;
+      if (hopeless(*f)) {
+        if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
+        c = PlaceChoice{};
+        return nullptr;
+      }
+      // The limit at which the best cell so far would beat the bound (with a second of margin),
+      // but at least twice the last one.
+      const double needed = c.found ? (pLater * world.task.wSuccess - c.utility) / wT + 1.0 : 0.0;
+      limit = std::max(2.0 * limit, needed);
+      planner.resume(limit, *f);
+    }
+    if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
     return f;
   }
 
@@ -94,11 +278,11 @@ struct Evaluator {
   // The leg from a grasp place to the put-down pose.
   TravelCost legToPutDown(int ix, int iy, double yaw) {
     const bool originBlocked = world.blocked.at(ix, iy) > 0.5f;
-    if (!putDownBlocked && !originBlocked) return toPutDown.costTo(ix, iy, yaw);
+    if (!putDownBlocked && !originBlocked) return toPutDown->costTo(ix, iy, yaw);
     // The reversal is exact only between passable cells: run forwards from the place.
     const Vector2 c = world.blocked.geometry().cellCentre(ix, iy);
-    const TravelTimeField f = run(Pose2{c.x(), c.y(), yaw}, world.motion);
-    return f.costTo(world.putDown.translation(), world.putDown.yaw);
+    const std::shared_ptr<const TravelTimeField> f = runFromPlace(Pose2{c.x(), c.y(), yaw});
+    return f->costTo(world.putDown.translation(), world.putDown.yaw);
   }
 
   double legJoules(const PlanStep& s) const {
@@ -204,21 +388,30 @@ struct Evaluator {
     const double p2 = std::max(0.0, static_cast<double>(argmax(gb.probability).value));
     const double t1 = fromRobot->costTo(c1.ix, c1.iy, c1.yaw).seconds;
     const bool exact = !putDownBlocked && !(world.blocked.at(c1.ix, c1.iy) > 0.5f);
-    const double rest = exact ? toPutDown.costTo(c1.ix, c1.iy, c1.yaw).seconds : 0.0;
+    const double rest = exact ? toPutDown->costTo(c1.ix, c1.iy, c1.yaw).seconds : 0.0;
     const double joules = 4.0 * world.energy.graspJoules;
     return planUtility(c1.p, p2, t1 + rest + 3.0 * world.task.manipulationSeconds, joules, world.task, world.energy);
   }
 
   // C or D with the first grasp by `firstArm` from `c1` (the utility-best cell of that arm's grid).
+  // With a finite `rival` (the utility of the other arm assignment) the result is needed only when
+  // it can reach it: otherwise the plan is returned infeasible with the note "dominated", which
+  // oneAfterOtherBest never returns.
   PlanEvaluation oneAfterOther(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib, Arm firstArm,
-                               const PlaceChoice& c1) {
+                               const PlaceChoice& c1, double rival = -kInf) {
     const Arm secondArm = firstArm == Arm::Right ? Arm::Left : Arm::Right;
     const GraspPlaceGrid& gb = b.byArm(secondArm);
     const std::string arms = std::string(toString(firstArm)) + " arm for " + a.name + ", " +
                              std::string(toString(secondArm)) + " arm for " + b.name;
     if (!c1.found) return infeasible(kind, noPlace(a.byArm(firstArm).probability, "to grasp " + a.name + " (" + arms + ")"));
-    const TravelTimeField from1 = run(Pose2{c1.x, c1.y, c1.yaw}, world.motion);
-    const PlaceChoice c2 = choose(gb.probability, gb.requiredYaw, from1);
+    PlaceChoice c2;
+    // u(plan) <= p1 w_S - w_T (t1 + 3 manipulations) + u(c2): the remaining legs and energy only lower it.
+    const double t1 = fromRobot->costTo(c1.ix, c1.iy, c1.yaw).seconds;
+    const double planOffset = c1.p * world.task.wSuccess - world.task.wTime * (t1 + 3.0 * world.task.manipulationSeconds);
+    const std::shared_ptr<const TravelTimeField> field1 =
+        chooseFromPlace(Pose2{c1.x, c1.y, c1.yaw}, gb, c2, rival, planOffset);
+    if (!field1) return infeasible(kind, "dominated");
+    const TravelTimeField& from1 = *field1;
     if (!c2.found)
       return infeasible(kind, noPlace(gb.probability, "to grasp " + b.name + " after " + a.name + " (" + arms + ")"));
     PlanEvaluation e;
@@ -248,16 +441,18 @@ struct Evaluator {
                              c1l.found ? oneAfterOtherBound(c1l, b.byArm(Arm::Right)) : -kInf};
     const bool leftFirst = bound[1] > bound[0];
     PlanEvaluation r, l;
-    const auto evaluate = [&](Arm arm) {
-      (arm == Arm::Right ? r : l) = oneAfterOther(kind, a, ia, b, ib, arm, arm == Arm::Right ? c1r : c1l);
+    const auto evaluate = [&](Arm arm, double rival) {
+      (arm == Arm::Right ? r : l) = oneAfterOther(kind, a, ia, b, ib, arm, arm == Arm::Right ? c1r : c1l, rival);
     };
-    evaluate(leftFirst ? Arm::Left : Arm::Right);
+    evaluate(leftFirst ? Arm::Left : Arm::Right, -kInf);
     const PlanEvaluation& done = leftFirst ? l : r;
     const double otherBound = bound[leftFirst ? 0 : 1];
     const Arm other = leftFirst ? Arm::Right : Arm::Left;
     const bool skip = done.feasible && otherBound < done.utility - 1e-6;
     if (skip) return done;
-    evaluate(other);
+    // The other assignment's search stops as soon as it cannot reach the first one's utility.
+    evaluate(other, done.feasible ? done.utility : -kInf);
+    if (done.feasible && !(other == Arm::Right ? r : l).feasible) return done;
     if (!r.feasible && !l.feasible) {
       r.note += "; " + l.note;
       return r;
@@ -466,7 +661,8 @@ std::optional<PlanKind> selectByThreshold(const std::array<PlanEvaluation, kPlan
 }
 
 TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
-                             const BothPlaceGrid& both, const TravelTimeField* fromRobot, TravelTimePlanner* planner) {
+                             const BothPlaceGrid& both, const TravelTimeField* fromRobot, TravelTimePlanner* planner,
+                             PlanFieldCache* cache) {
   const auto start = std::chrono::steady_clock::now();
   const GridGeometry& geo = world.blocked.geometry();
   requirePlanObject(first, geo);
@@ -489,24 +685,26 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
 
   TravelTimePlanner localPlanner;
   Evaluator ev(world, planner != nullptr ? *planner : localPlanner);
-  TravelTimeField robotField;
+  ev.cache = cache;
+  if (cache != nullptr) PlanFieldAccess::prepare(*cache, world);
+  std::shared_ptr<const TravelTimeField> robotField;
   if (fromRobot == nullptr) {
     robotField = ev.run(world.robot, world.motion);
-    fromRobot = &robotField;
+    fromRobot = robotField.get();
   }
   ev.fromRobot = fromRobot;
   // Driving from the put-down pose (A, B) and to it (every plan): one run when the model is its
   // own reversal (equal forward and backward speeds and equal turn speeds, as the B21r's).
   const MotionModel back = reversed(world.motion);
-  ev.toPutDown = ev.run(world.putDown, back);
-  const bool symmetric = back.forwardSpeed == world.motion.forwardSpeed &&
-                         back.turnLeftSpeed == world.motion.turnLeftSpeed;
-  if (symmetric) {
-    ev.fromPutDown = &ev.toPutDown;
-  } else {
-    ev.fromPutDownOwn = ev.run(world.putDown, world.motion);
-    ev.fromPutDown = &ev.fromPutDownOwn;
-  }
+  const auto putDownRun = [&](bool backwards) {
+    const auto make = [&] { return ev.run(world.putDown, backwards ? back : world.motion); };
+    return cache != nullptr ? PlanFieldAccess::putDown(*cache, backwards, make) : make();
+  };
+  ev.toPutDownField = putDownRun(true);
+  const bool symmetric = sameMotion(back, world.motion);
+  ev.fromPutDownField = symmetric ? ev.toPutDownField : putDownRun(false);
+  ev.toPutDown = ev.toPutDownField.get();
+  ev.fromPutDown = ev.fromPutDownField.get();
   ev.putDownCell = *geo.cellOf(world.putDown.translation());
   ev.putDownBlocked = world.blocked.at(ev.putDownCell(0), ev.putDownCell(1)) > 0.5f;
 

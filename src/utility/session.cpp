@@ -136,6 +136,7 @@ struct Session::State {
   BothPlaceGrid both;
   bool plansValid = false;
   std::optional<TwoObjectPlans> plans;
+  PlanFieldCache planFields;  // travel-time fields of the plans that do not start at the robot
 
   SessionResult result;
   SessionCounters last;
@@ -357,7 +358,7 @@ struct Session::State {
         w.task = scene.task;
         w.motion = options.motion;
         w.energy = options.energy;
-        plans = evaluatePlans(w, objects[pair[0]].planObject, objects[pair[1]].planObject, both, &field, &planner);
+        plans = evaluatePlans(w, objects[pair[0]].planObject, objects[pair[1]].planObject, both, &field, &planner, &planFields);
         plansValid = true;
         ++n.plans;
       }
@@ -665,6 +666,7 @@ void Session::invalidateAll() {
   s.invalidateAllArplaces();
   s.occupancyValid = s.repellerValid = s.blockedValid = s.travelValid = false;
   s.twoValid = s.bothValid = s.plansValid = false;
+  s.planFields.clear();
   for (auto& [name, c] : s.objects) c.combinedValid = c.utilityValid = c.planInputValid = false;
   s.pairCombinedValid = s.pairUtilityValid = false;
 }

@@ -64,31 +64,43 @@ Turn fastestTurn(double from, double to, const MotionModel& model) {
 double TravelTimeField::seconds(int ix, int iy, int heading) const {
   ARPLACE_REQUIRE(ix >= 0 && ix < geometry_.width && iy >= 0 && iy < geometry_.height, "cell outside the grid");
   requireHeading(heading);
-  return seconds_[geometry_.linearIndex(ix, iy) * kHeadingCount + heading];
+  return states_[geometry_.linearIndex(ix, iy) * kHeadingCount + heading].seconds;
 }
 
 TravelCost TravelTimeField::cost(int ix, int iy, int heading) const {
   const double t = seconds(ix, iy, heading);
-  const std::size_t s = geometry_.linearIndex(ix, iy) * kHeadingCount + heading;
+  const StateCost& s = states_[geometry_.linearIndex(ix, iy) * kHeadingCount + heading];
   if (!(t < kInf)) return {};
-  return {t, metres_[s], radians_[s]};
+  return {t, s.metres, s.radians};
 }
 
 TravelCost TravelTimeField::costTo(int ix, int iy, double yaw) const {
-  ARPLACE_REQUIRE(ix >= 0 && ix < geometry_.width && iy >= 0 && iy < geometry_.height, "cell outside the grid");
   ARPLACE_REQUIRE(std::isfinite(yaw), "final yaw must be finite");
+  return costTo(ix, iy, finalTurns(yaw));
+}
+
+FinalTurns TravelTimeField::finalTurns(double yaw) const {
+  ARPLACE_REQUIRE(std::isfinite(yaw), "final yaw must be finite");
+  FinalTurns out;
+  out.yaw = yaw;
+  for (int k = 0; k < kHeadingCount; ++k) out.fromHeading[k] = fastestTurn(headingYaw(k), yaw, model_);
+  return out;
+}
+
+TravelCost TravelTimeField::costTo(int ix, int iy, const FinalTurns& turns) const {
+  ARPLACE_REQUIRE(ix >= 0 && ix < geometry_.width && iy >= 0 && iy < geometry_.height, "cell outside the grid");
   const std::size_t base = geometry_.linearIndex(ix, iy) * kHeadingCount;
   TravelCost best;
   if (ix == startCell_.x() && iy == startCell_.y()) {
-    const Turn turn = fastestTurn(startYaw_, yaw, model_);
+    const Turn turn = fastestTurn(startYaw_, turns.yaw, model_);
     best = {turn.seconds, 0.0, turn.radians};
   }
   for (int k = 0; k < kHeadingCount; ++k) {
-    const double t = seconds_[base + k];
-    if (!(t < best.seconds)) continue;
-    const Turn turn = fastestTurn(headingYaw(k), yaw, model_);
-    const double total = t + turn.seconds;
-    if (total < best.seconds) best = {total, metres_[base + k], radians_[base + k] + turn.radians};
+    const StateCost& s = states_[base + k];
+    if (!(s.seconds < best.seconds)) continue;
+    const Turn& turn = turns.fromHeading[k];
+    const double total = s.seconds + turn.seconds;
+    if (total < best.seconds) best = {total, s.metres, s.radians + turn.radians};
   }
   return best;
 }
@@ -105,7 +117,8 @@ TravelCost TravelTimeField::costAnyYaw(int ix, int iy) const {
   const std::size_t base = geometry_.linearIndex(ix, iy) * kHeadingCount;
   TravelCost best;
   for (int k = 0; k < kHeadingCount; ++k) {
-    if (seconds_[base + k] < best.seconds) best = {seconds_[base + k], metres_[base + k], radians_[base + k]};
+    const StateCost& s = states_[base + k];
+    if (s.seconds < best.seconds) best = {s.seconds, s.metres, s.radians};
   }
   return best;
 }
@@ -114,7 +127,7 @@ Grid TravelTimeField::headingGrid(int heading) const {
   requireHeading(heading);
   Grid out(geometry_, 0.0f);
   std::span<float> data = out.data();
-  for (std::size_t c = 0; c < data.size(); ++c) data[c] = static_cast<float>(seconds_[c * kHeadingCount + heading]);
+  for (std::size_t c = 0; c < data.size(); ++c) data[c] = static_cast<float>(states_[c * kHeadingCount + heading].seconds);
   return out;
 }
 
@@ -136,11 +149,13 @@ void TravelTimeField::costGridsInto(const Grid& requiredYaw, TravelCostGrids& ou
   out.seconds.reset(geometry_);
   out.metres.reset(geometry_);
   out.radians.reset(geometry_);
+  FinalTurns turns = finalTurns(0.0);  // the turns of the last yaw seen (a grid has few yaws)
   for (int iy = 0; iy < geometry_.height; ++iy) {
     for (int ix = 0; ix < geometry_.width; ++ix) {
       const float yaw = requiredYaw.at(ix, iy);
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
-      const TravelCost c = std::isnan(yaw) ? costAnyYaw(ix, iy) : costTo(ix, iy, yaw);
+      if (!std::isnan(yaw) && static_cast<double>(yaw) != turns.yaw) turns = finalTurns(yaw);
+      const TravelCost c = std::isnan(yaw) ? costAnyYaw(ix, iy) : costTo(ix, iy, turns);
       out.seconds.at(ix, iy) = static_cast<float>(c.seconds);
       out.metres.at(ix, iy) = static_cast<float>(c.metres);
       out.radians.at(ix, iy) = static_cast<float>(c.radians);
@@ -159,6 +174,12 @@ TravelTimeField TravelTimePlanner::compute(const Grid& blocked, const Pose2& sta
 
 void TravelTimePlanner::compute(const Grid& blocked, const Pose2& start, const MotionModel& model,
                                 TravelTimeField& out) {
+  computeUpTo(blocked, start, model, kInf, out);
+}
+
+void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, const MotionModel& model,
+                                    double limitSeconds, TravelTimeField& out) {
+  if (std::isnan(limitSeconds)) throw InvalidInput("", "limit", "the time limit must not be NaN");
   validateMotionModel(model);
   if (!start.isFinite()) throw InvalidInput("", "start", "robot pose must be finite");
   const GridGeometry& g = blocked.geometry();
@@ -178,58 +199,76 @@ void TravelTimePlanner::compute(const Grid& blocked, const Pose2& start, const M
   out.model_ = model;
   out.startCell_ = *startCell;
   out.startYaw_ = normalizeAngle(start.yaw);
-  out.seconds_.assign(states, kInf);
-  out.metres_.assign(states, std::numeric_limits<float>::infinity());
-  out.radians_.assign(states, std::numeric_limits<float>::infinity());
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  out.states_.assign(states, TravelTimeField::StateCost{kInf, kInfF, kInfF});
 
-  blocked_.resize(cells);
+  // The mask with a frame of blocked cells: a move off the grid is a move into a blocked cell.
+  const int pw = w + 2;
+  blocked_.assign(static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2), 1);
   const std::span<const float> mask = blocked.data();
-  for (std::size_t c = 0; c < cells; ++c) blocked_[c] = mask[c] != 0.0f ? 1 : 0;
+  for (int iy = 0; iy < h; ++iy)
+    for (int ix = 0; ix < w; ++ix)
+      blocked_[static_cast<std::size_t>(iy + 1) * pw + ix + 1] = mask[static_cast<std::size_t>(iy) * w + ix] != 0.0f ? 1 : 0;
   for (std::vector<QueueEntry>& q : queues_) q.clear();
+  head_.fill(0);
   settled_ = 0;
+  field_ = &out;
+  width_ = w;
+  model_ = model;
 
-  double* const dist = out.seconds_.data();
-  float* const metres = out.metres_.data();
-  float* const radians = out.radians_.data();
+  TravelTimeField::StateCost* const st = out.states_.data();
 
   // Seeds: the exact in-place turn from the robot's yaw to every heading, in increasing time.
   const std::size_t startLinear = g.linearIndex(startCell->x(), startCell->y());
+  const std::int32_t startPadded = (startCell->y() + 1) * pw + startCell->x() + 1;
   std::vector<QueueEntry>& seeds = queues_[kSeedQueue];
   for (int k = 0; k < kHeadingCount; ++k) {
     const std::int32_t s = static_cast<std::int32_t>(startLinear * kHeadingCount + k);
     const Turn turn = fastestTurn(out.startYaw_, headingYaw(k), model);
-    dist[s] = turn.seconds;
-    metres[s] = 0.0f;
-    radians[s] = static_cast<float>(turn.radians);
-    seeds.push_back({turn.seconds, s});
+    st[s] = {turn.seconds, 0.0f, static_cast<float>(turn.radians)};
+    seeds.push_back({turn.seconds, s, startPadded});
   }
   std::sort(seeds.begin(), seeds.end(), [](const QueueEntry& x, const QueueEntry& y) {
     return x.seconds < y.seconds || (x.seconds == y.seconds && x.state < y.state);
   });
+  search(limitSeconds, out);
+}
 
-  const double r = g.resolution;
+void TravelTimePlanner::resume(double limitSeconds, TravelTimeField& out) {
+  if (std::isnan(limitSeconds)) throw InvalidInput("", "limit", "the time limit must not be NaN");
+  ARPLACE_REQUIRE(field_ == &out, "resume() continues the last run of this planner into the same field");
+  if (limitSeconds <= out.exactUpTo_) return;
+  search(limitSeconds, out);
+}
+
+void TravelTimePlanner::search(double limitSeconds, TravelTimeField& out) {
+  const MotionModel& model = model_;
+  const int w = width_;
+  const int pw = w + 2;
+  TravelTimeField::StateCost* const st = out.states_.data();
+  const double r = out.geometry_.resolution;
   const double turnLeft = kEighth / model.turnLeftSpeed;
   const double turnRight = kEighth / model.turnRightSpeed;
   const float turnRadians = static_cast<float>(kEighth);
   std::array<double, kHeadingCount> length{};
   std::array<double, kHeadingCount> forward{};
   std::array<double, kHeadingCount> backward{};
-  std::array<std::ptrdiff_t, kHeadingCount> offset{};
+  std::array<std::int32_t, kHeadingCount> offset{};        // state cell step on the grid
+  std::array<std::int32_t, kHeadingCount> paddedOffset{};  // the same step on the framed mask
   for (int k = 0; k < kHeadingCount; ++k) {
     length[k] = (k % 2 == 0) ? r : r * std::sqrt(2.0);
     forward[k] = length[k] / model.forwardSpeed;
     backward[k] = length[k] / model.backwardSpeed;
-    offset[k] = static_cast<std::ptrdiff_t>(kStepY[k]) * w + kStepX[k];
+    offset[k] = kStepY[k] * w + kStepX[k];
+    paddedOffset[k] = kStepY[k] * pw + kStepX[k];
   }
   const std::uint8_t* const block = blocked_.data();
 
-  // May the robot move from cell c = (ix, iy) by step (sx, sy)?
-  const auto canMove = [&](int ix, int iy, int sx, int sy, std::ptrdiff_t c, std::ptrdiff_t step) {
-    const int nx = ix + sx;
-    const int ny = iy + sy;
-    if (nx < 0 || nx >= w || ny < 0 || ny >= h) return false;
-    if (block[c + step] != 0) return false;
-    if (sx != 0 && sy != 0 && block[c + sx] != 0 && block[c + static_cast<std::ptrdiff_t>(sy) * w] != 0) return false;
+  // May the robot move from framed cell pc by the framed step `step` (sx, sy)? A diagonal move
+  // must not pass between two blocked cells.
+  const auto canMove = [&](std::int32_t pc, int sx, int sy, std::int32_t step) {
+    if (block[pc + step] != 0) return false;
+    if (sx != 0 && sy != 0 && block[pc + sx] != 0 && block[pc + sy * pw] != 0) return false;
     return true;
   };
 
@@ -238,20 +277,12 @@ void TravelTimePlanner::compute(const Grid& blocked, const Pose2& start, const M
   // the FIFO queue of one edge cost (settled time + that cost) are sorted too: the smallest queued
   // time is always at the front of one of the queues. This is Dijkstra's algorithm with O(1)
   // queue operations; stale entries (a state reached again faster) are skipped when popped.
-  std::array<std::size_t, kQueueCount> head{};
-  std::array<double, kQueueCount> cost{};
-  cost[kTurnLeftQueue] = turnLeft;
-  cost[kTurnRightQueue] = turnRight;
-  cost[kForwardStraightQueue] = forward[0];
-  cost[kForwardDiagonalQueue] = forward[1];
-  cost[kBackwardStraightQueue] = backward[0];
-  cost[kBackwardDiagonalQueue] = backward[1];
-  const auto relax = [&](int queue, std::int32_t s, double d, float m, float rad) {
-    if (!(d < dist[s])) return;
-    dist[s] = d;
-    metres[s] = m;
-    radians[s] = rad;
-    queues_[queue].push_back({d, s});
+  std::array<std::size_t, kQueueCount>& head = head_;
+  const auto relax = [&](int queue, std::int32_t s, std::int32_t pc, double d, float m, float rad) {
+    TravelTimeField::StateCost& t = st[s];
+    if (!(d < t.seconds)) return;
+    t = {d, m, rad};
+    queues_[queue].push_back({d, s, pc});
   };
 
   while (true) {
@@ -259,44 +290,48 @@ void TravelTimePlanner::compute(const Grid& blocked, const Pose2& start, const M
     double bestSeconds = kInf;
     for (int q = 0; q < kQueueCount; ++q) {
       const std::vector<QueueEntry>& queue = queues_[q];
-      // Drop stale fronts.
-      while (head[q] < queue.size() && queue[head[q]].seconds > dist[queue[head[q]].state]) ++head[q];
       if (head[q] < queue.size() && queue[head[q]].seconds < bestSeconds) {
         bestSeconds = queue[head[q]].seconds;
         best = q;
       }
     }
-    if (best < 0) break;
-    // The front is current (its time equals dist): relax() only queues strictly smaller times, so
-    // each state is popped current exactly once.
-    const std::int32_t s = queues_[best][head[best]++].state;
+    if (best < 0) {
+      out.exactUpTo_ = kInf;  // every reachable state is settled
+      return;
+    }
+    if (bestSeconds > limitSeconds) {
+      out.exactUpTo_ = limitSeconds;  // every queued time, hence every unsettled state, is later
+      return;
+    }
+    const QueueEntry e = queues_[best][head[best]++];
+    // Stale: the state was reached faster after this entry was queued (relax() only queues
+    // strictly smaller times, so each state is popped current exactly once). Skipping it here
+    // settles the states in the same order as dropping stale fronts before choosing would.
+    const TravelTimeField::StateCost cur = st[e.state];
+    if (e.seconds > cur.seconds) continue;
     ++settled_;
-    const double d = dist[s];
-    const float m = metres[s];
-    const float rad = radians[s];
+    const std::int32_t s = e.state;
+    const std::int32_t pc = e.paddedCell;
+    const double d = cur.seconds;
     const int k = s % kHeadingCount;
-    const std::ptrdiff_t c = s / kHeadingCount;
-    const int ix = static_cast<int>(c % w);
-    const int iy = static_cast<int>(c / w);
+    const std::int32_t c = s / kHeadingCount;
     const std::int32_t cellBase = s - k;
 
     const int kl = (k + 1) % kHeadingCount;
     const int kr = (k + kHeadingCount - 1) % kHeadingCount;
-    relax(kTurnLeftQueue, cellBase + kl, d + turnLeft, m, rad + turnRadians);
-    relax(kTurnRightQueue, cellBase + kr, d + turnRight, m, rad + turnRadians);
+    relax(kTurnLeftQueue, cellBase + kl, pc, d + turnLeft, cur.metres, cur.radians + turnRadians);
+    relax(kTurnRightQueue, cellBase + kr, pc, d + turnRight, cur.metres, cur.radians + turnRadians);
 
     const int sx = kStepX[k];
     const int sy = kStepY[k];
     const float len = static_cast<float>(length[k]);
     const bool diagonal = (k % 2) != 0;
-    if (canMove(ix, iy, sx, sy, c, offset[k])) {
-      const std::int32_t t = static_cast<std::int32_t>((c + offset[k]) * kHeadingCount + k);
-      relax(diagonal ? kForwardDiagonalQueue : kForwardStraightQueue, t, d + forward[k], m + len, rad);
-    }
-    if (canMove(ix, iy, -sx, -sy, c, -offset[k])) {
-      const std::int32_t t = static_cast<std::int32_t>((c - offset[k]) * kHeadingCount + k);
-      relax(diagonal ? kBackwardDiagonalQueue : kBackwardStraightQueue, t, d + backward[k], m + len, rad);
-    }
+    if (canMove(pc, sx, sy, paddedOffset[k]))
+      relax(diagonal ? kForwardDiagonalQueue : kForwardStraightQueue, (c + offset[k]) * kHeadingCount + k,
+            pc + paddedOffset[k], d + forward[k], cur.metres + len, cur.radians);
+    if (canMove(pc, -sx, -sy, -paddedOffset[k]))
+      relax(diagonal ? kBackwardDiagonalQueue : kBackwardStraightQueue, (c - offset[k]) * kHeadingCount + k,
+            pc - paddedOffset[k], d + backward[k], cur.metres + len, cur.radians);
   }
 }
 

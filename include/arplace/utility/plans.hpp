@@ -51,7 +51,11 @@
 /// run at the put-down pose, and an arm assignment of C or D whose upper bound (its first place,
 /// the best probability of its second grid, the direct drive from its first place to the put-down
 /// pose) is below what the other assignment achieved is not driven at all: typically 3 runs.
-/// Grasp places are chosen with bestByUtilityFrom (only cells with p > 0 are visited).
+/// Grasp places are chosen with bestByUtilityFrom (only cells with p > 0 are visited). A run from
+/// a first-grasp place (C, D) stops early (TravelTimePlanner::computeUpTo) once the second place is
+/// certain: with w_T > 0 every cell reached later than L has u < p_max w_S - w_T L, so when the
+/// best cell within L beats that bound no later cell can beat or tie it; otherwise the run is
+/// resumed with a later limit. The choice is that of a complete run, bit for bit (tested).
 ///
 /// Core library: no I/O.
 
@@ -67,6 +71,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -190,14 +195,57 @@ struct TwoObjectPlans {
   const PlanEvaluation& plan(PlanKind k) const { return plans[static_cast<std::size_t>(k)]; }
 };
 
+/// The travel-time fields of evaluatePlans that do not start at the robot, kept between calls (by a
+/// session, say, whose robot moves while the world stays): the runs at the put-down pose and the
+/// runs from grasp places (the first places of C and D, the blocked-cell fallback of a put leg),
+/// keyed by their exact start pose. A field depends only on the passability mask, the start pose and
+/// the motion model, so a reused field is the field a new run would compute, bit for bit.
+/// evaluatePlans empties the cache when the mask, the motion model or the put-down pose differ from
+/// those it was filled with. At most `capacity` fields from grasp places are kept (the oldest is
+/// dropped first); a field holds 16 bytes per cell and heading (1.2 MB for the 100 x 90 cells of the
+/// case study).
+class PlanFieldCache {
+ public:
+  explicit PlanFieldCache(std::size_t capacity = 8) : capacity_(capacity) {}
+  /// Forgets every field (keeping their buffers for the next runs).
+  void clear();
+  /// Fields kept (put-down runs included; not the spare buffers).
+  std::size_t size() const;
+  /// Runs served from the cache / computed, since construction.
+  int hits() const { return hits_; }
+  int misses() const { return misses_; }
+
+ private:
+  friend struct PlanFieldAccess;
+  struct Entry {
+    Pose2 start;
+    std::shared_ptr<TravelTimeField> field;
+  };
+  // Moves `f` to the spare fields when nothing else holds it (its buffers are re-used: a fresh
+  // field of 1 MB costs more in page faults than the search that fills it).
+  void recycle(std::shared_ptr<TravelTimeField>&& f);
+  std::size_t capacity_;
+  bool filled_ = false;
+  std::vector<float> blocked_;
+  GridGeometry geometry_;
+  MotionModel motion_;
+  Pose2 putDown_;
+  std::shared_ptr<TravelTimeField> toPutDown_, fromPutDown_;
+  std::vector<Entry> fromPlaces_;  // oldest first
+  std::vector<std::shared_ptr<TravelTimeField>> spare_;
+  int hits_ = 0, misses_ = 0;
+};
+
 /// Evaluates plans A-E (file comment). `fromRobot` may be a travel-time field already computed
 /// from world.robot on world.blocked with world.motion (it is then reused); `planner` may be given
-/// to reuse its buffers. All grids must share world.blocked's geometry.
+/// to reuse its buffers; `cache` keeps the other fields between calls (PlanFieldCache). The result
+/// does not depend on whether and how they are given, except for `dijkstraRuns`. All grids must
+/// share world.blocked's geometry.
 /// @throws PreconditionError if the geometries differ; InvalidInput for a bad motion or energy
 ///         model, negative weights or manipulation time, a robot or put-down pose outside the grid
 TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
                              const BothPlaceGrid& both, const TravelTimeField* fromRobot = nullptr,
-                             TravelTimePlanner* planner = nullptr);
+                             TravelTimePlanner* planner = nullptr, PlanFieldCache* cache = nullptr);
 
 /// u(plan) of the file comment [s]: (pFirst + pSecond) * w_S - w_T * seconds - w_E * joules / P (the
 /// energy term dropped when w_E = 0); -infinity when seconds is not finite.

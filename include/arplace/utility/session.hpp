@@ -41,7 +41,10 @@
 ///
 /// Plans are evaluated when the pair exists and the scene has a put-down place; every update
 /// that changes any of their inputs (including a robot move: the first leg starts at the robot)
-/// re-evaluates them.
+/// re-evaluates them. The travel-time fields of the plans that do not start at the robot (at the
+/// put-down pose, from the first grasp places of C and D) are kept in a PlanFieldCache
+/// (plans.hpp) while the passability mask stays the same: a robot move re-runs only the fields
+/// whose start changed.
 ///
 /// Updates only mark stages stale; `result()` recomputes what is stale and returns the report.
 /// Call it after each update to see that update's effect (`lastRecomputed()`), or after a batch
@@ -202,8 +205,9 @@ class Session {
   ///         a session keeps
   void applyScene(const Scene& next);
 
-  /// Marks every stage stale: the next result() recomputes everything (a full step with warm
-  /// buffers, e.g. for benchmarks or after the models changed on disk).
+  /// Marks every stage stale and forgets the plans' travel-time fields: the next result()
+  /// recomputes everything (a full step with warm buffers, e.g. for benchmarks or after the models
+  /// changed on disk).
   void invalidateAll();
 
   // ---- results ----

@@ -77,6 +77,13 @@ struct TravelCost {
   bool reachable() const { return seconds < std::numeric_limits<double>::infinity(); }
 };
 
+/// The final turns in place from each of the 8 headings to one yaw (fastestTurn), computed once for
+/// many TravelTimeField::costTo calls with that yaw.
+struct FinalTurns {
+  double yaw = 0.0;                           ///< [rad]
+  std::array<Turn, kHeadingCount> fromHeading;  ///< fastestTurn(headingYaw(k), yaw)
+};
+
 /// Per-cell travel costs for the required yaw of each cell.
 struct TravelCostGrids {
   Grid seconds;  ///< [s], +inf unreachable
@@ -108,6 +115,10 @@ class TravelTimeField {
   TravelCost costTo(int ix, int iy, double yaw) const;
   /// costTo(...).seconds.
   double timeTo(int ix, int iy, double yaw) const { return costTo(ix, iy, yaw).seconds; }
+  /// costTo(ix, iy, turns.yaw) with the turns precomputed (finalTurns(yaw)): the same result.
+  TravelCost costTo(int ix, int iy, const FinalTurns& turns) const;
+  /// The final turns to `yaw` with this field's motion model. @throws PreconditionError for a non-finite yaw
+  FinalTurns finalTurns(double yaw) const;
   /// Cost to the cell containing world point `p` [m]; unreachable (infinite) outside the grid.
   TravelCost costTo(const Vector2& p, double yaw) const;
   /// Cheapest over all final yaws (orientation-free goal) of cell (ix, iy).
@@ -115,6 +126,12 @@ class TravelTimeField {
 
   /// Times of heading k for every cell [s] (float, +inf unreachable), Fig. 6.6.
   Grid headingGrid(int heading) const;
+  /// The time up to which every state is exact [s]: +inf for a complete field. A field of
+  /// TravelTimePlanner::computeUpTo is exact for the states (and the costTo of the cells) up to
+  /// this time; every other state is later than it, and holds an upper bound or +inf.
+  double exactUpTo() const { return exactUpTo_; }
+  bool complete() const { return exactUpTo_ == std::numeric_limits<double>::infinity(); }
+
   /// Times with the same final yaw in every cell [s] (+inf unreachable).
   Grid timeGrid(double yaw) const;
   /// Costs with the final yaw `requiredYaw` of each cell [rad]; a NaN yaw means any final yaw
@@ -129,16 +146,23 @@ class TravelTimeField {
   MotionModel model_;
   Index2 startCell_ = Index2(-1, -1);
   double startYaw_ = 0.0;
-  // Per state (linearIndex(ix, iy) * 8 + k).
-  std::vector<double> seconds_;
-  std::vector<float> metres_;
-  std::vector<float> radians_;
+  double exactUpTo_ = std::numeric_limits<double>::infinity();
+  // Per state (linearIndex(ix, iy) * 8 + k); the three costs of a state side by side (one cache
+  // line holds half a cell's headings).
+  struct StateCost {
+    double seconds;
+    float metres;
+    float radians;
+  };
+  std::vector<StateCost> states_;
 };
 
 /// Dijkstra over cells x headings. Every edge of the lattice has one of six costs, so instead of a
 /// binary heap the search keeps one FIFO queue per edge cost (each is sorted automatically, because
 /// states are settled in non-decreasing time) and pops the smallest front: exact Dijkstra with O(1)
-/// queue operations, O(S) for S = 8 * cells states (4 successors each). The queues and the mask
+/// queue operations, O(S) for S = 8 * cells states (4 successors each). Entries made stale by a
+/// faster path are skipped when popped (lazy deletion), and the mask has a frame of blocked cells,
+/// so a move needs no bounds check. The queues and the mask
 /// copy are an arena kept between runs: once warmed up on a grid of at most the same size, a run
 /// does not allocate (the output field's buffers are re-used too).
 class TravelTimePlanner {
@@ -152,13 +176,28 @@ class TravelTimePlanner {
   /// Convenience: a new field.
   TravelTimeField compute(const Grid& blocked, const Pose2& start, const MotionModel& model = {});
 
+  /// compute(), stopped once every state that takes at most `limitSeconds` is settled: `out` is
+  /// exact up to that time (TravelTimeField::exactUpTo); the later states hold upper bounds
+  /// (later than the limit) or +inf. For a caller that needs only the nearer part of the field,
+  /// e.g. the best utility when u = p w_S - w_T t cannot be beaten by a cell reached later.
+  /// Equal to compute() for limitSeconds = +inf. @throws as compute(), and InvalidInput for a NaN limit
+  void computeUpTo(const Grid& blocked, const Pose2& start, const MotionModel& model, double limitSeconds,
+                   TravelTimeField& out);
+  /// Continues the last computeUpTo() (or compute()) of this planner into the same `out`, up to a
+  /// later limit: the result equals computeUpTo() with that limit, bit for bit.
+  /// @throws PreconditionError if `out` is not the field of this planner's last run
+  void resume(double limitSeconds, TravelTimeField& out);
+
   /// States popped from the heap in the last run (settled states).
   std::size_t settledStates() const { return settled_; }
 
  private:
+  void search(double limitSeconds, TravelTimeField& out);
+
   struct QueueEntry {
     double seconds;
     std::int32_t state;
+    std::int32_t paddedCell;  // the state's cell in blocked_ (saves dividing by the width)
   };
   // One FIFO queue per edge cost (turn left, turn right, forward/backward straight/diagonal) and
   // one for the start's seeds; see compute().
@@ -171,8 +210,13 @@ class TravelTimePlanner {
   static constexpr int kSeedQueue = 6;
   static constexpr int kQueueCount = 7;
   std::array<std::vector<QueueEntry>, kQueueCount> queues_;
-  std::vector<std::uint8_t> blocked_;   // per cell
+  std::array<std::size_t, kQueueCount> head_{};  // the next entry of each queue
+  std::vector<std::uint8_t> blocked_;   // per cell, with a frame of blocked cells around the grid
   std::size_t settled_ = 0;
+  // The search of the last run (for resume()).
+  const TravelTimeField* field_ = nullptr;
+  int width_ = 0;
+  MotionModel model_;
 };
 
 /// One-shot convenience: TravelTimePlanner().compute(blocked, start, model).

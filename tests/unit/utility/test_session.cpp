@@ -220,6 +220,63 @@ TEST_F(SessionTest, RobotMoveRecomputesOnlyTravelTimeUtilitiesAndPlans) {
   expectEqualsFullRecomputation(session);
 }
 
+// The runs from the first places of C and D stop early (plans.hpp); the second places must be the
+// choice on a complete field from the first place, bit for bit, whatever the weight of time.
+TEST_F(SessionTest, SecondGraspPlacesEqualTheChoiceOnACompleteFieldFromTheFirstPlace) {
+  int checked = 0;
+  for (const double wT : {0.0, 0.02, 0.1, 0.5, 2.0}) {
+    for (const Pose2& robot : {Pose2{4.2, 3.2, -3.0 * kPi / 4.0}, Pose2{1.8, 3.6, 0.0}, Pose2{4.9, 1.2, 2.0}}) {
+      TaskWeights w = session.scene().task;
+      w.wTime = wT;
+      session.setWeights(w);
+      session.moveRobot(robot);
+      const SessionResult& r = session.result();
+      ASSERT_TRUE(r.plans.has_value());
+      for (const PlanKind kind : {PlanKind::C, PlanKind::D}) {
+        const PlanEvaluation& e = r.plans->plan(kind);
+        if (!e.feasible) continue;
+        const PlanStep& first = e.steps[0];
+        const PlanStep& second = e.steps[1];
+        const std::string& name = session.pairObjects()[static_cast<std::size_t>(second.objects[0])];
+        const PlanObject o = makePlanObject(name, session.objectArplace(name), &session.occupancy(), nullptr);
+        const GraspPlaceGrid& g = o.byArm(second.arms[0]);
+        const TravelTimeField from = computeTravelTime(session.blocked(), first.place, MotionModel{});
+        ASSERT_TRUE(from.complete());
+        const PlaceChoice c = bestByUtilityFrom(from, g.probability, g.requiredYaw, w, EnergyModel{});
+        ASSERT_TRUE(c.found);
+        EXPECT_EQ(c.ix, second.ix) << toString(kind) << " wT " << wT;
+        EXPECT_EQ(c.iy, second.iy) << toString(kind) << " wT " << wT;
+        EXPECT_EQ(c.utility, second.utility) << toString(kind) << " wT " << wT;
+        EXPECT_EQ(from.costTo(c.ix, c.iy, c.yaw).seconds, second.driveSeconds);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 20);
+}
+
+TEST_F(SessionTest, PlanFieldsAreReusedWhileTheWorldStaysAndTheResultIsUnchanged) {
+  const TwoObjectPlans before = *session.result().plans;
+  // Moving away and back: the plans' fields from the put-down pose and the first places are reused.
+  session.moveRobot(Pose2{3.9, 2.9, -kPi / 2});
+  session.result();
+  session.moveRobot(caseStudy().robot.pose);
+  const TwoObjectPlans& back = *session.result().plans;
+  EXPECT_LT(back.dijkstraRuns, before.dijkstraRuns);
+  for (int k = 0; k < kPlanCount; ++k) {
+    EXPECT_EQ(back.plans[static_cast<std::size_t>(k)].utility, before.plans[static_cast<std::size_t>(k)].utility);
+    EXPECT_EQ(back.plans[static_cast<std::size_t>(k)].seconds, before.plans[static_cast<std::size_t>(k)].seconds);
+  }
+  // A new obstacle changes the mask: every field is computed again, as in a new session.
+  session.addObstacle(Obstacle{"box", Pose2{2.0, 3.5, 0.0}, 0.3, 0.3, std::nullopt});
+  const TwoObjectPlans& boxed = *session.result().plans;
+  Session fresh(session.scene(), testing::syntheticCatalog());
+  const TwoObjectPlans& reference = *fresh.result().plans;
+  EXPECT_EQ(boxed.dijkstraRuns, reference.dijkstraRuns);
+  for (int k = 0; k < kPlanCount; ++k)
+    EXPECT_EQ(boxed.plans[static_cast<std::size_t>(k)].utility, reference.plans[static_cast<std::size_t>(k)].utility);
+}
+
 TEST_F(SessionTest, RobotEstimateWithNewCovarianceRecomputesTheArplacesButNotTheTravelTime) {
   RobotEstimate robot = session.scene().robot;
   robot.covariance = Vector3(0.0004, 0.0004, 0.0).asDiagonal();

@@ -342,6 +342,68 @@ TEST(TravelTime, PlannerReuseGivesIdenticalResults) {
       for (int k = 0; k < 8; ++k) EXPECT_EQ(reused.seconds(x, y, k), fresh.seconds(x, y, k));
 }
 
+TEST(TravelTime, BoundedRunsAreExactUpToTheirLimitAndResumeToTheCompleteField) {
+  std::mt19937 rng(11);
+  std::bernoulli_distribution obstacle(0.06);
+  MotionModel m;
+  m.backwardSpeed = 0.06;  // asymmetric on purpose
+  m.turnRightSpeed = 0.15;
+  const int W = 60, H = 50;  // 3 m x 2.5 m: the far corners take longer than the largest limit
+  Grid blocked(centredLattice(W, H));
+  for (float& v : blocked.data()) v = obstacle(rng) ? 1.0f : 0.0f;
+  for (int y = 15; y <= 21; ++y)
+    for (int x = 19; x <= 25; ++x) blocked.at(x, y) = 0.0f;  // room around the start
+  const Pose2 start{1.1, 0.9, 0.7};
+  const TravelTimeField full = computeTravelTime(blocked, start, m);
+  EXPECT_TRUE(full.complete());
+  for (const double limit : {0.0, 3.0, 17.5, 30.0}) {
+    TravelTimePlanner planner;
+    TravelTimeField part;
+    planner.computeUpTo(blocked, start, m, limit, part);
+    EXPECT_EQ(part.exactUpTo(), limit);
+    EXPECT_FALSE(part.complete());
+    int exact = 0, later = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        for (int k = 0; k < 8; ++k) {
+          const double t = full.seconds(x, y, k);
+          if (t <= limit) {
+            ++exact;
+            EXPECT_EQ(part.seconds(x, y, k), t);
+            EXPECT_EQ(part.cost(x, y, k).metres, full.cost(x, y, k).metres);
+          } else {
+            ++later;
+            EXPECT_GT(part.seconds(x, y, k), limit);  // an upper bound or +inf
+          }
+        }
+        // A cell's cost with its final turn is exact when it is within the limit.
+        const TravelCost c = part.costTo(x, y, 0.3);
+        if (c.seconds <= limit) EXPECT_EQ(c.seconds, full.costTo(x, y, 0.3).seconds);
+        else EXPECT_GT(full.costTo(x, y, 0.3).seconds, limit);
+      }
+    EXPECT_GT(later, 0);
+    if (limit >= 3.0) EXPECT_GE(exact, 1);  // the start cell turning to its nearest heading
+    if (limit >= 17.5) EXPECT_GT(exact, 100);
+    planner.resume(limit + 0.5, part);
+    EXPECT_EQ(part.exactUpTo(), limit + 0.5);
+    planner.resume(limit, part);  // an earlier limit changes nothing
+    EXPECT_EQ(part.exactUpTo(), limit + 0.5);
+    planner.resume(kInf, part);
+    EXPECT_TRUE(part.complete());
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        for (int k = 0; k < 8; ++k) {
+          ASSERT_EQ(part.seconds(x, y, k), full.seconds(x, y, k));
+          ASSERT_EQ(part.cost(x, y, k).radians, full.cost(x, y, k).radians);
+        }
+  }
+  TravelTimePlanner planner;
+  TravelTimeField a, b;
+  planner.computeUpTo(blocked, start, m, 5.0, a);
+  EXPECT_THROW(planner.resume(10.0, b), PreconditionError);  // not the field of the last run
+  EXPECT_THROW(planner.computeUpTo(blocked, start, m, std::nan(""), a), InvalidInput);
+}
+
 TEST(TravelTime, CostGridsUseEachCellsRequiredYaw) {
   const Grid free(centredLattice(11, 11));
   const TravelTimeField f = computeTravelTime(free, Pose2{0.25, 0.25, 0.0});
