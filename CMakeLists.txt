@@ -91,11 +91,13 @@ endif()
 
 # Evaluation (dissertation 4.5, 6.3.6, 5.6.3): strategy comparisons executed in the simulator.
 file(GLOB ARPLACE_EVAL_SOURCES CONFIGURE_DEPENDS src/eval/*.cpp)
-if(ARPLACE_EVAL_SOURCES AND TARGET arplace_sim)
+if(ARPLACE_EVAL_SOURCES AND TARGET arplace_sim AND TARGET arplace_learn)
   add_library(arplace_eval ${ARPLACE_EVAL_SOURCES})
   add_library(arplace::eval ALIAS arplace_eval)
   set_target_properties(arplace_eval PROPERTIES EXPORT_NAME eval)
-  target_link_libraries(arplace_eval PUBLIC arplace arplace_sim PRIVATE arplace_io arplace_render nlohmann_json::nlohmann_json yaml-cpp)
+  # learn: the exploration-efficiency study (3.5) relearns models from prefixes of a dataset.
+  target_link_libraries(arplace_eval PUBLIC arplace arplace_sim PRIVATE arplace_io arplace_render arplace_learn
+                        nlohmann_json::nlohmann_json yaml-cpp)
   arplace_set_warnings(arplace_eval)
   list(APPEND ARPLACE_LIBRARIES arplace_eval)
 endif()

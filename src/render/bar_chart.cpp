@@ -5,6 +5,8 @@
 
 #include <cairo.h>
 
+#include "cairo_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,17 +15,7 @@
 namespace arplace::render {
 namespace {
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
+using namespace cairo_support;
 
 struct Layout {
   double left = 0, top = 0, width = 0, height = 0;  // plot rectangle [px]
@@ -66,19 +58,7 @@ double yPixel(const BarChart& c, const Layout& l, double v) {
 }
 
 void text(cairo_t* cr, const std::string& s, double x, double y, double size, double anchor = 0.0, bool bold = false) {
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t ext;
-  cairo_text_extents(cr, s.c_str(), &ext);
-  cairo_move_to(cr, x - ext.x_bearing - anchor * ext.width, y);
-  cairo_show_text(cr, s.c_str());
-}
-
-std::string tickLabel(double v, double step) {
-  char buf[32];
-  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::fabs(v) < 1e-9 * step ? 0.0 : v);
-  return buf;
+  chartText(cr, s, x, y, size, anchor, bold);
 }
 
 }  // namespace

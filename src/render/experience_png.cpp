@@ -5,6 +5,8 @@
 
 #include <cairo.h>
 
+#include "cairo_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,17 +17,7 @@
 namespace arplace::render {
 namespace {
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
+using namespace cairo_support;
 
 void setColour(cairo_t* cr, const Colour& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 

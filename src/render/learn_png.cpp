@@ -5,6 +5,8 @@
 
 #include <cairo.h>
 
+#include "cairo_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,17 +27,7 @@ constexpr Rgb kMean{0.13, 0.35, 0.75};
 constexpr Rgb kEdge{0.42, 0.26, 0.10};
 constexpr Rgb kGrey{0.55, 0.55, 0.55};
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
+using namespace cairo_support;
 
 /// A white canvas; png() encodes it.
 class Canvas {

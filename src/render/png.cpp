@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 #include <cairo.h>
 
+#include "cairo_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -79,20 +81,7 @@ std::string cairoFailure(const std::string& where, cairo_status_t status) {
 }
 
 // RAII owners of Cairo objects.
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
-  auto* out = static_cast<std::string*>(closure);
-  out->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
+using namespace cairo_support;
 
 // ---------------------------------------------------------------------------------------------
 // Small drawing helpers working in pixel coordinates of the layout.
