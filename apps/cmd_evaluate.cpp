@@ -10,11 +10,13 @@
 
 #include "arplace/error.hpp"
 #include "arplace/eval/config.hpp"
+#include "arplace/eval/exploration.hpp"
 #include "arplace/eval/placement.hpp"
 #include "arplace/eval/report.hpp"
 #include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/experience_store.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -49,21 +51,24 @@ int runEvaluate(const EvaluateArgs& args) {
     throw InvalidInput("--trials", "", "must be in [1, 1000000], got " + std::to_string(args.trials));
   EvaluationConfig config = loadEvaluationConfig(args.config);
   if (!args.studies.empty()) {
-    bool placementWanted = false, utilityWanted = false, twoObjectsWanted = false;
+    bool placementWanted = false, utilityWanted = false, twoObjectsWanted = false, explorationWanted = false;
     std::stringstream list(args.studies);
     std::string name;
     while (std::getline(list, name, ',')) {
       if (name == "placement") placementWanted = true;
       else if (name == "utility") utilityWanted = true;
       else if (name == "two_objects") twoObjectsWanted = true;
-      else throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected placement, utility, two_objects)");
+      else if (name == "exploration") explorationWanted = true;
+      else throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected placement, utility, two_objects, exploration)");
     }
     if (placementWanted && !config.placement) throw InvalidInput("--studies", "", args.config + " has no placement study");
     if (utilityWanted && !config.utility) throw InvalidInput("--studies", "", args.config + " has no utility study");
     if (twoObjectsWanted && !config.twoObjects) throw InvalidInput("--studies", "", args.config + " has no two_objects study");
     if (!placementWanted) config.placement.reset();
     if (!utilityWanted) config.utility.reset();
+    if (explorationWanted && !config.exploration) throw InvalidInput("--studies", "", args.config + " has no exploration study");
     if (!twoObjectsWanted) config.twoObjects.reset();
+    if (!explorationWanted) config.exploration.reset();
   }
   if (config.placement && args.trials > 0) config.placement->trials = args.trials;
   if (config.placement && !args.sweeps.empty()) {
@@ -129,6 +134,21 @@ int runEvaluate(const EvaluateArgs& args) {
     all.twoObjects = runTwoObjectsStudy(*setup.twoObjectsScene, setup.catalog, *setup.config.twoObjects, setup.runnerFactory, options);
     if (!args.quiet && tty) std::fputc('\n', stderr);
   }
+  if (setup.config.exploration) {
+    const ExplorationStudyConfig& e = *setup.config.exploration;
+    const std::vector<Experience> rows = io::readExperienceCsv(e.data);
+    ExplorationRunOptions options;
+    options.jobs = args.jobs;
+    if (!args.quiet) {
+      options.progress = [tty](long done, long total) {
+        if (!tty && done != total && done % 10 != 0) return;
+        std::fprintf(stderr, "%sevaluate exploration: %ld/%ld models%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
+        std::fflush(stderr);
+      };
+    }
+    all.exploration = runExplorationStudy(rows, setup.robot, e, options);
+    if (!args.quiet && tty) std::fputc('\n', stderr);
+  }
   const EvaluationFiles files = writeEvaluationOutputs(args.out, setup, all);
 
   if (args.json != "-" && all.placement) {
@@ -166,6 +186,16 @@ int runEvaluate(const EvaluateArgs& args) {
                   c.vsSequential && c.vsSequential->defined ? pValueText(c.vsSequential->pValue).c_str() : "-");
     }
   }
+  if (args.json != "-" && all.exploration) {
+    const ExplorationStudyResult& r = *all.exploration;
+    std::printf("exploration %s: %ld rows (%ld executed), %zu models in %.1f s\n", args.config.c_str(), r.rows, r.executed,
+                r.points.size(), r.wallS);
+    std::printf("%-15s %9s %7s %15s %15s\n", "strategy", "episodes", "models", "GSM acc. all", "GSM acc. exec.");
+    for (const ExplorationStrategy s : setup.config.exploration->strategies)
+      for (const ExplorationCurvePoint& c : explorationCurve(r, s))
+        std::printf("%-15s %9ld %3d/%-3d %15.4f %15.4f\n", std::string(toString(s)).c_str(), c.episodes, c.models, c.repetitions,
+                    c.meanGsmAll, c.meanGsmExecuted);
+  }
   if (args.json != "-") std::printf("report: %s\nsummary: %s\n", files.report.string().c_str(), files.summary.string().c_str());
   if (!args.json.empty()) {
     const std::string text = evaluationSummaryJson(setup, all);
@@ -188,7 +218,8 @@ Runner addEvaluateCommand(CLI::App& app) {
   sub->add_option("--json", args->json, "also write summary.json here ('-' for stdout)");
   sub->add_option("--trials", args->trials, "override the trials per strategy and level of the config");
   sub->add_option("--sweeps", args->sweeps, "run only these sweeps of the config (comma list of object, robot, both)");
-  sub->add_option("--studies", args->studies, "run only these studies of the config (comma list of placement, utility, two_objects)");
+  sub->add_option("--studies", args->studies,
+                  "run only these studies of the config (comma list of placement, utility, two_objects, exploration)");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   return [args] { return runEvaluate(*args); };
 }

@@ -3,7 +3,7 @@
 # labelled side-grasp design (configs/gather_side.yaml, data/side_right.csv.gz): grid (everything
 # but the table-distance cells), capability map (its labels are free), human-biased (a STAND-IN
 # prior from the arm geometry, not human data, then 5 cm isobars). Method: docs/exploration.md.
-# Run (once the lead has wired the section into `arplace evaluate`):
+# Run:
 #   arplace evaluate evaluation/exploration.yaml --out evaluation/results/exploration --jobs 2
 version: 1
 seed: 20110303

@@ -7,6 +7,7 @@
 #include "arplace/io/robot_yaml.hpp"
 #include "arplace/io/scene_yaml.hpp"
 #include "arplace/sim/gather.hpp"
+#include "exploration_sections.hpp"
 #include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -273,7 +274,7 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
   if (!root || root.IsNull()) throw InvalidInput(source, "", "empty configuration");
   const MapView m(r, root, "",
                   {"version", "seed", "robot", "models", "capability_map", "object", "grasp", "arm", "runner", "placement",
-                   "utility", "two_objects"});
+                   "utility", "two_objects", "exploration"});
   EvaluationConfig config;
   config.source = std::string(source);
   if (auto v = m.get("version"))
@@ -284,8 +285,8 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
   config.models = baseDir / r.name(m.require("models"), "models");
   if (auto v = m.get("capability_map")) config.capabilityMap = baseDir / r.name(*v, "capability_map");
   if (auto v = m.get("runner")) parseRunner(r, *v, config);
-  if (!m.get("placement") && !m.get("utility") && !m.get("two_objects"))
-    r.fail("placement", "missing field (give at least one study: placement, utility, two_objects)", root);
+  if (!m.get("placement") && !m.get("utility") && !m.get("two_objects") && !m.get("exploration"))
+    r.fail("placement", "missing field (give at least one study: placement, utility, two_objects, exploration)", root);
   if (auto v = m.get("placement")) {
     PlacementConfig p = parsePlacement(r, *v);
     p.seed = seed;
@@ -304,6 +305,11 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
     UtilityStudyConfig u = parseUtility(r, *v, config.utilityScene, baseDir);
     u.seed = seed;
     config.utility = std::move(u);
+  }
+  if (auto v = m.get("exploration")) {
+    ExplorationStudyConfig e = parseExplorationSection(r, *v, baseDir);
+    e.seed = seed;
+    config.exploration = std::move(e);
   }
   if (auto v = m.get("two_objects")) {
     TwoObjectsConfig t = parseTwoObjects(r, *v, config.twoObjectsScene, baseDir);

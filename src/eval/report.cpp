@@ -3,6 +3,7 @@
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/render/bar_chart.hpp"
+#include "exploration_sections.hpp"
 #include "two_objects_report.hpp"
 
 #include <nlohmann/json.hpp>
@@ -198,6 +199,8 @@ std::string evaluationSummaryJson(const EvaluationSetup& setup, const Evaluation
     j["seed"] = setup.config.utility->seed;
   } else if (setup.config.twoObjects) {
     j["seed"] = setup.config.twoObjects->seed;
+  } else if (setup.config.exploration) {
+    j["seed"] = setup.config.exploration->seed;
   }
   double wall = 0.0;
   int jobs = 1;
@@ -210,6 +213,7 @@ std::string evaluationSummaryJson(const EvaluationSetup& setup, const Evaluation
     wall += results.twoObjects->wallS;
     jobs = results.twoObjects->jobs;
   }
+  if (results.exploration) wall += results.exploration->wallS;
   j["jobs"] = jobs;
   j["wall_s"] = wall;
   j["placement"] = results.placement && setup.config.placement ? placementRows(*setup.config.placement, *results.placement)
@@ -217,6 +221,9 @@ std::string evaluationSummaryJson(const EvaluationSetup& setup, const Evaluation
   j["utility"] = results.utility && setup.config.utility ? utilityRows(*setup.config.utility, *results.utility)
                                                          : nlohmann::json::array();
   j["two_objects"] = results.twoObjects && setup.config.twoObjects ? twoObjectsRows(*results.twoObjects) : nlohmann::json::array();
+  j["exploration"] = results.exploration && setup.config.exploration
+                         ? explorationSummaryJson(*setup.config.exploration, *results.exploration)
+                         : nlohmann::json(nullptr);
   return j.dump(2) + "\n";
 }
 
@@ -658,6 +665,13 @@ EvaluationFiles writeEvaluationOutputs(const std::filesystem::path& dir, const E
     io::writeFileAtomically(files.twoObjectsExecutions, twoObjectsExecutionsCsv(*setup.config.twoObjects, *results.twoObjects));
     if (!md.empty()) md += "\n";
     md += twoObjectsReportMarkdown(setup, *results.twoObjects, names);
+  }
+  if (results.exploration && setup.config.exploration) {
+    const ExplorationFiles e = writeExplorationOutputs(dir, *setup.config.exploration, *results.exploration);
+    files.pictures.push_back(e.chart);
+    files.pictures.push_back(e.chartExecuted);
+    if (!md.empty()) md += "\n";
+    md += explorationReportMarkdown(*setup.config.exploration, *results.exploration);
   }
   files.report = dir / "report.md";
   io::writeFileAtomically(files.report, md);

@@ -8,6 +8,7 @@
 /// `prepareEvaluation` loads what the config names and checks that it fits together.
 
 #include "arplace/eval/placement.hpp"
+#include "arplace/eval/exploration.hpp"
 #include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
 #include "arplace/place/scene.hpp"
@@ -48,6 +49,9 @@ struct EvaluationConfig {
   /// The two-object study (dissertation 5.6.3.3) on `twoObjectsScene`.
   std::optional<TwoObjectsConfig> twoObjects;
   std::filesystem::path twoObjectsScene;  ///< resolved
+  /// The exploration-efficiency study (dissertation 3.5, docs/exploration.md); its seed is the
+  /// top-level seed, its data path resolved.
+  std::optional<ExplorationStudyConfig> exploration;
 };
 
 /// Parses a configuration; relative paths are resolved against `baseDir`.

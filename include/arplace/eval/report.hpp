@@ -10,6 +10,7 @@
 /// DIR/two_objects_success.png).
 
 #include "arplace/eval/config.hpp"
+#include "arplace/eval/exploration.hpp"
 #include "arplace/eval/placement.hpp"
 #include "arplace/eval/two_objects.hpp"
 #include "arplace/eval/utility_study.hpp"
@@ -44,6 +45,7 @@ struct EvaluationResults {
   std::optional<PlacementResults> placement;
   std::optional<UtilityStudyResults> utility;
   std::optional<TwoObjectsResults> twoObjects;
+  std::optional<ExplorationStudyResult> exploration;
 };
 
 /// summary.json of every study that ran (placementSummaryJson's fields; "placement" or "utility"

@@ -1,7 +1,6 @@
 // `arplace evaluate`: the smoke config runs in the MuJoCo simulator and writes summary.json,
 // report.md, the trials, one chart per sweep, the utility charts and the two-object charts; --jobs
-// does not change the
-// results; bad configs and options exit 2 with one line naming the file and the field, an
+// does not change the results; the exploration study runs from its section; bad configs and options exit 2 with one line naming the file and the field, an
 // unreadable model exits 3.
 #include "support/run_cli.hpp"
 
@@ -131,6 +130,36 @@ TEST_F(CliEvaluate, BadConfigsAndOptionsExitTwoNamingTheField) {
   r = runCli("evaluate --help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--out"), std::string::npos);
+}
+
+// The exploration-efficiency study (3.5) through the command: a small version on the shipped side
+// design (one strategy, one seed, two budgets) checks the wiring, not the outcome.
+TEST_F(CliEvaluate, ExplorationStudyRunsFromItsConfigSection) {
+  const std::string head = "version: 1\nseed: 7\nrobot: " + (sourceDir() / "robots" / "b21r.yaml").string() +
+                           "\nmodels: " + (sourceDir() / "models").string() + "\n";
+  const std::string data = (sourceDir() / "data" / "side_right.csv.gz").string();
+  write("explore.yaml", head + "exploration:\n  data: " + data +
+                            "\n  repetitions: 1\n  strategies: [capability_map]\n  episodes: [200, 400]\n");
+  const CliRun r = runCli("evaluate " + path("explore.yaml") + " --out " + path("e") + " --quiet --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("capability_map"), std::string::npos) << r.out;
+  for (const char* f : {"summary.json", "report.md", "exploration.csv", "exploration.png", "exploration_executed.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir_ / "e" / f)) << f;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "e" / "summary.json"));
+  EXPECT_EQ(j.at("seed"), 7);
+  ASSERT_TRUE(j.at("exploration").is_object());
+  EXPECT_TRUE(j.at("placement").empty());
+  EXPECT_NE(slurp(dir_ / "e" / "report.md").find("## Exploration efficiency"), std::string::npos);
+  // A bad field of the section: exit 2 naming it, nothing written.
+  write("bad_explore.yaml", head + "exploration:\n  data: " + data + "\n  repetitions: 0\n");
+  const CliRun bad = runCli("evaluate " + path("bad_explore.yaml") + " --out " + path("b"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("exploration.repetitions"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "b"));
+  // --studies knows it.
+  const CliRun only = runCli("evaluate " + smoke() + " --studies exploration --out " + path("s"));
+  EXPECT_EQ(only.code, 2);
+  EXPECT_NE(only.err.find("has no exploration study"), std::string::npos) << only.err;
 }
 
 }  // namespace
