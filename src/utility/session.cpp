@@ -94,9 +94,9 @@ struct ObjectCache {
   PlanObject planObject;
   Grid requiredYaw;
   Grid combined;
-  TravelCostGrids costs;
-  Grid joules;
-  Grid utility;
+  double basicMax = 0.0;     // highest p_S (with the ARPlace)
+  double combinedMax = 0.0;  // highest combined p (with the combined grid)
+  UtilityGrids grids;
   SessionObjectPlace place;
 };
 
@@ -128,9 +128,8 @@ struct Session::State {
   TwoObjectArplace two;
   Grid pairYaw;
   Grid pairCombined;
-  TravelCostGrids pairCosts;
-  Grid pairJoules;
-  Grid pairUtility;
+  double pairCombinedMax = 0.0;
+  UtilityGrids pairGrids;
   SessionPairPlace pairPlace;
   bool bothValid = false;
   BothPlaceGrid both;
@@ -220,6 +219,7 @@ struct Session::State {
       if (c.arplaceValid) continue;
       c.arplace = computeObjectArplace(scene, catalog, o, world, q);
       c.requiredYaw = requiredYawGrid(c.arplace);
+      c.basicMax = gridMax(c.arplace.probability);
       c.arplaceValid = true;
       c.combinedValid = false;
       c.planInputValid = false;
@@ -238,6 +238,7 @@ struct Session::State {
       ObjectCache& c = objects[o.name];
       if (c.combinedValid) continue;
       combine(c.arplace.probability, c.combined);
+      c.combinedMax = gridMax(c.combined);
       c.combinedValid = true;
       c.utilityValid = false;
       ++n.combined;
@@ -254,6 +255,7 @@ struct Session::State {
       }
       if (!pairCombinedValid) {
         combine(two.probability, pairCombined);
+        pairCombinedMax = gridMax(pairCombined);
         pairCombinedValid = true;
         pairUtilityValid = false;
         ++n.pairCombined;
@@ -276,13 +278,11 @@ struct Session::State {
     }
     charge("travel_time");
     // As evaluatePlaceUtility, with the mask and the search shared by every place.
-    auto evaluate = [&](const Grid& probability, const Grid& requiredYaw, TravelCostGrids& costs, Grid& joules,
-                        Grid& utility, PlaceChoice& byUtility, PlaceChoice& byProbability) {
-      field.costGridsInto(requiredYaw, costs);
-      joules = energyGrid(costs, options.energy);
-      utility = utilityGrid(probability, costs.seconds, &joules, scene.task, options.energy);
-      byUtility = bestByUtility(utility, probability, costs.seconds, &joules, &requiredYaw);
-      byProbability = bestByProbability(utility, probability, costs.seconds, &joules, &requiredYaw);
+    auto evaluate = [&](const Grid& probability, const Grid& requiredYaw, UtilityGrids& grids, PlaceChoice& byUtility,
+                        PlaceChoice& byProbability) {
+      evaluateUtilityInto(field, probability, requiredYaw, scene.task, options.energy, grids);
+      byUtility = grids.byUtility;
+      byProbability = grids.byProbability;
     };
     for (const SceneObject& o : scene.objects) {
       ObjectCache& c = objects[o.name];
@@ -290,13 +290,13 @@ struct Session::State {
       SessionObjectPlace& place = c.place;
       place = {};
       place.object = o.name;
-      evaluate(c.combined, c.requiredYaw, c.costs, c.joules, c.utility, place.byUtility, place.byProbability);
+      evaluate(c.combined, c.requiredYaw, c.grids, place.byUtility, place.byProbability);
       if (place.byUtility.found) {
         const std::int16_t label = c.arplace.label[world.linearIndex(place.byUtility.ix, place.byUtility.iy)];
         if (label >= 0) place.source = c.arplace.sources[static_cast<std::size_t>(label)];
       }
-      place.pMax = gridMax(c.combined);
-      place.basicMax = gridMax(c.arplace.probability);
+      place.pMax = c.combinedMax;
+      place.basicMax = c.basicMax;
       c.utilityValid = true;
       plansValid = false;
       ++n.utility;
@@ -306,7 +306,7 @@ struct Session::State {
       pp = {};
       pp.first = pair[0];
       pp.second = pair[1];
-      evaluate(pairCombined, pairYaw, pairCosts, pairJoules, pairUtility, pp.byUtility, pp.byProbability);
+      evaluate(pairCombined, pairYaw, pairGrids, pp.byUtility, pp.byProbability);
       if (pp.byUtility.found) {
         const std::size_t i = world.linearIndex(pp.byUtility.ix, pp.byUtility.iy);
         const ObjectArplace& a1 = objects[pair[0]].arplace;
@@ -321,7 +321,7 @@ struct Session::State {
         for (const ArmDirectionGrid& g : a2.armGrids)
           if (g.arm == arm2 && std::abs(normalizeAngle(g.yaw - two.yaw[i])) <= 1e-6) pp.pSecond = g.probability.data()[i];
       }
-      pp.pMax = gridMax(pairCombined);
+      pp.pMax = pairCombinedMax;
       pairUtilityValid = true;
       plansValid = false;
       ++n.utility;
@@ -696,12 +696,12 @@ const Grid& Session::combined(const std::string& name) const {
 const Grid& Session::utility(const std::string& name) const {
   const auto it = s_->objects.find(name);
   if (it == s_->objects.end()) throw InvalidInput(kSource, "objects", "no object named '" + name + "'");
-  return it->second.utility;
+  return it->second.grids.utility;
 }
 const Grid& Session::travelSeconds(const std::string& name) const {
   const auto it = s_->objects.find(name);
   if (it == s_->objects.end()) throw InvalidInput(kSource, "objects", "no object named '" + name + "'");
-  return it->second.costs.seconds;
+  return it->second.grids.costs.seconds;
 }
 const std::vector<std::string>& Session::pairObjects() const { return s_->pair; }
 const TwoObjectArplace& Session::twoObject() const {
@@ -714,7 +714,7 @@ const Grid& Session::pairCombined() const {
 }
 const Grid& Session::pairUtility() const {
   ARPLACE_REQUIRE(!s_->pair.empty(), "the session has no pair of objects");
-  return s_->pairUtility;
+  return s_->pairGrids.utility;
 }
 const Grid& Session::pairRequiredYaw() const {
   ARPLACE_REQUIRE(!s_->pair.empty(), "the session has no pair of objects");

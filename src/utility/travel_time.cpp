@@ -87,20 +87,39 @@ FinalTurns TravelTimeField::finalTurns(double yaw) const {
   return out;
 }
 
+const FinalTurns& FinalTurnsCache::operator()(double yaw) {
+  for (int i = 0; i < size_; ++i)
+    if (turns_[static_cast<std::size_t>(i)].yaw == yaw) return turns_[static_cast<std::size_t>(i)];
+  constexpr int kSlots = static_cast<int>(std::tuple_size_v<decltype(turns_)>);
+  int slot = next_;
+  if (size_ < kSlots)
+    slot = size_++;
+  else
+    next_ = (next_ + 1) % kSlots;
+  FinalTurns& out = turns_[static_cast<std::size_t>(slot)];
+  out = field_->finalTurns(yaw);
+  return out;
+}
+
 TravelCost TravelTimeField::costTo(int ix, int iy, const FinalTurns& turns) const {
   ARPLACE_REQUIRE(ix >= 0 && ix < geometry_.width && iy >= 0 && iy < geometry_.height, "cell outside the grid");
-  const std::size_t base = geometry_.linearIndex(ix, iy) * kHeadingCount;
-  TravelCost best;
-  if (ix == startCell_.x() && iy == startCell_.y()) {
-    const Turn turn = fastestTurn(startYaw_, turns.yaw, model_);
-    best = {turn.seconds, 0.0, turn.radians};
+  const StateCost* const s = &states_[geometry_.linearIndex(ix, iy) * kHeadingCount];
+  // The first heading of least total time (strictly smaller replaces), without branches.
+  double bestSeconds = s[0].seconds + turns.fromHeading[0].seconds;
+  int bestK = 0;
+  for (int k = 1; k < kHeadingCount; ++k) {
+    const double total = s[k].seconds + turns.fromHeading[k].seconds;
+    const bool better = total < bestSeconds;
+    bestSeconds = better ? total : bestSeconds;
+    bestK = better ? k : bestK;
   }
-  for (int k = 0; k < kHeadingCount; ++k) {
-    const StateCost& s = states_[base + k];
-    if (!(s.seconds < best.seconds)) continue;
-    const Turn& turn = turns.fromHeading[k];
-    const double total = s.seconds + turn.seconds;
-    if (total < best.seconds) best = {total, s.metres, s.radians + turn.radians};
+  TravelCost best;
+  if (bestSeconds < kInf)
+    best = {bestSeconds, s[bestK].metres, s[bestK].radians + turns.fromHeading[bestK].radians};
+  if (ix == startCell_.x() && iy == startCell_.y()) {
+    // Just turning in place from the start yaw, unless a path through the headings is faster.
+    const Turn turn = fastestTurn(startYaw_, turns.yaw, model_);
+    if (!(bestSeconds < turn.seconds)) best = {turn.seconds, 0.0, turn.radians};
   }
   return best;
 }
@@ -114,13 +133,16 @@ TravelCost TravelTimeField::costTo(const Vector2& p, double yaw) const {
 TravelCost TravelTimeField::costAnyYaw(int ix, int iy) const {
   ARPLACE_REQUIRE(ix >= 0 && ix < geometry_.width && iy >= 0 && iy < geometry_.height, "cell outside the grid");
   if (ix == startCell_.x() && iy == startCell_.y()) return {0.0, 0.0, 0.0};
-  const std::size_t base = geometry_.linearIndex(ix, iy) * kHeadingCount;
-  TravelCost best;
-  for (int k = 0; k < kHeadingCount; ++k) {
-    const StateCost& s = states_[base + k];
-    if (s.seconds < best.seconds) best = {s.seconds, s.metres, s.radians};
+  const StateCost* const s = &states_[geometry_.linearIndex(ix, iy) * kHeadingCount];
+  double bestSeconds = s[0].seconds;
+  int bestK = 0;
+  for (int k = 1; k < kHeadingCount; ++k) {
+    const bool better = s[k].seconds < bestSeconds;
+    bestSeconds = better ? s[k].seconds : bestSeconds;
+    bestK = better ? k : bestK;
   }
-  return best;
+  if (!(bestSeconds < kInf)) return {};
+  return {bestSeconds, s[bestK].metres, s[bestK].radians};
 }
 
 Grid TravelTimeField::headingGrid(int heading) const {
@@ -149,13 +171,12 @@ void TravelTimeField::costGridsInto(const Grid& requiredYaw, TravelCostGrids& ou
   out.seconds.reset(geometry_);
   out.metres.reset(geometry_);
   out.radians.reset(geometry_);
-  FinalTurns turns = finalTurns(0.0);  // the turns of the last yaw seen (a grid has few yaws)
+  FinalTurnsCache turns(*this);
   for (int iy = 0; iy < geometry_.height; ++iy) {
     for (int ix = 0; ix < geometry_.width; ++ix) {
       const float yaw = requiredYaw.at(ix, iy);
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
-      if (!std::isnan(yaw) && static_cast<double>(yaw) != turns.yaw) turns = finalTurns(yaw);
-      const TravelCost c = std::isnan(yaw) ? costAnyYaw(ix, iy) : costTo(ix, iy, turns);
+      const TravelCost c = std::isnan(yaw) ? costAnyYaw(ix, iy) : costTo(ix, iy, turns(yaw));
       out.seconds.at(ix, iy) = static_cast<float>(c.seconds);
       out.metres.at(ix, iy) = static_cast<float>(c.metres);
       out.radians.at(ix, iy) = static_cast<float>(c.radians);

@@ -190,15 +190,14 @@ PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probabil
   std::vector<Tied> tied;
   float bu = 0.0f, bp = 0.0f;
   const int w = probability.width();
-  FinalTurns turns = field.finalTurns(0.0);  // the turns of the last yaw seen (a grid has few yaws)
+  FinalTurnsCache turns(field);
   for (int iy = 0; iy < probability.height(); ++iy) {
     for (int ix = 0; ix < w; ++ix) {
       const float p = probability.at(ix, iy);
       if (!(p > 0.0f)) continue;
       const float yaw = requiredYaw.at(ix, iy);
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
-      if (!std::isnan(yaw) && static_cast<double>(yaw) != turns.yaw) turns = field.finalTurns(yaw);
-      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns);
+      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns(yaw));
       if (!(c.seconds <= exactUpTo)) pMaxLater = std::max(pMaxLater, static_cast<double>(p));
       const float t = static_cast<float>(c.seconds);
       const TravelCost rounded{t, static_cast<float>(c.metres), static_cast<float>(c.radians)};
@@ -258,6 +257,73 @@ PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, cons
   return describe(static_cast<int>(i % w), static_cast<int>(i / w), utility, probability, seconds, joules, requiredYaw);
 }
 
+void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                         const TaskWeights& weights, const EnergyModel& energy, UtilityGrids& out) {
+  requireWeights(weights);
+  requireSame(probability, requiredYaw, "probability and required-yaw grids must have the same geometry");
+  ARPLACE_REQUIRE(field.geometry() == probability.geometry(), "travel-time field and probability grid must match");
+  ARPLACE_REQUIRE(weights.wEnergy == 0.0 || (std::isfinite(energy.chargeWatts) && energy.chargeWatts > 0.0),
+                  "charge power must be > 0 when w_energy > 0");
+  const GridGeometry& g = probability.geometry();
+  out.costs.seconds.reset(g);
+  out.costs.metres.reset(g);
+  out.costs.radians.reset(g);
+  out.joules.reset(g);
+  out.utility.reset(g);
+  const std::span<const float> p = probability.data();
+  const std::span<const float> yaws = requiredYaw.data();
+  std::span<float> seconds = out.costs.seconds.data();
+  std::span<float> metres = out.costs.metres.data();
+  std::span<float> radians = out.costs.radians.data();
+  std::span<float> joules = out.joules.data();
+  std::span<float> utility = out.utility.data();
+  // The float roundings of costGridsInto, energyGrid and utilityGrid, and the running ties of
+  // bestByUtility (u, then p) and bestByProbability (p), in the same row-major order.
+  std::vector<Tied> tiedU, tiedP;
+  float bu = 0.0f, bup = 0.0f, bp = 0.0f;
+  FinalTurnsCache turns(field);
+  const int w = g.width;
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < w; ++ix) {
+      const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(ix);
+      const float yaw = yaws[i];
+      ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
+      const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns(yaw));
+      const float t = static_cast<float>(c.seconds);
+      seconds[i] = t;
+      metres[i] = static_cast<float>(c.metres);
+      radians[i] = static_cast<float>(c.radians);
+      const float e = static_cast<float>(placeEnergy(TravelCost{t, metres[i], radians[i]}, energy));
+      joules[i] = e;
+      const float u = static_cast<float>(utilityUnchecked(p[i], t, e, weights, energy.chargeWatts));
+      utility[i] = u;
+      if (std::isfinite(u)) {
+        if (tiedU.empty() || u > bu || (u == bu && p[i] > bup)) {
+          tiedU.clear();
+          bu = u;
+          bup = p[i];
+        }
+        if (u == bu && p[i] == bup) tiedU.push_back({i, t});
+      }
+      if (p[i] > 0.0f) {
+        if (tiedP.empty() || p[i] > bp) {
+          tiedP.clear();
+          bp = p[i];
+        }
+        if (p[i] == bp) tiedP.push_back({i, t});
+      }
+    }
+  }
+  const auto choice = [&](const std::vector<Tied>& tied, float level) {
+    if (tied.empty()) return PlaceChoice{};
+    const std::size_t i = breakTies(probability, level, tied);
+    return describe(static_cast<int>(i % static_cast<std::size_t>(w)), static_cast<int>(i / static_cast<std::size_t>(w)),
+                    out.utility, probability, out.costs.seconds, &out.joules, &requiredYaw);
+  };
+  out.byUtility = choice(tiedU, bup);
+  out.byProbability = choice(tiedP, bp);
+}
+
 Grid requiredYawGrid(const ObjectArplace& arplace) {
   const GridGeometry& g = arplace.probability.geometry();
   ARPLACE_REQUIRE(arplace.label.size() == g.cellCount(), "ARPlace labels must have one entry per cell");
@@ -284,11 +350,13 @@ PlaceUtility evaluatePlaceUtility(const Scene& scene, double robotRadius, const 
   TravelTimePlanner planner;
   planner.compute(out.blocked, scene.robot.pose, motion, out.field);
   const auto t1 = Clock::now();
-  out.field.costGridsInto(requiredYaw, out.costs);
-  out.joules = energyGrid(out.costs, energy);
-  out.utility = utilityGrid(probability, out.costs.seconds, &out.joules, scene.task, energy);
-  out.byUtility = bestByUtility(out.utility, probability, out.costs.seconds, &out.joules, &requiredYaw);
-  out.byProbability = bestByProbability(out.utility, probability, out.costs.seconds, &out.joules, &requiredYaw);
+  UtilityGrids grids;
+  evaluateUtilityInto(out.field, probability, requiredYaw, scene.task, energy, grids);
+  out.costs = std::move(grids.costs);
+  out.joules = std::move(grids.joules);
+  out.utility = std::move(grids.utility);
+  out.byUtility = grids.byUtility;
+  out.byProbability = grids.byProbability;
   const auto t2 = Clock::now();
   out.travelMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
   out.utilityMs = std::chrono::duration<double, std::milli>(t2 - t1).count();

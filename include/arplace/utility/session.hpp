@@ -22,8 +22,8 @@
 ///   pairCombined     applyObstacles, multiplyInto          twoObject, occupancy, repeller
 ///   blocked          blockedCells (passability.hpp)        tables and obstacles (mean poses)
 ///   travelTime       TravelTimePlanner (travel_time.hpp)   blocked, the robot's mean pose, motion
-///   utility          costGridsInto, energyGrid,            combined (resp. pairCombined), the
-///                    utilityGrid, bestByUtility ...        required yaws, travelTime, weights
+///   utility          evaluateUtilityInto (utility.hpp)     combined (resp. pairCombined), the
+///                                                          required yaws, travelTime, weights
 ///   planInputs       makePlanObject, makeBothPlaceGrid     objectArplace / twoObject, occupancy,
 ///                    (utility/plans.hpp)                   repeller
 ///   plans            evaluatePlans (utility/plans.hpp)     planInputs, blocked, travelTime (reused

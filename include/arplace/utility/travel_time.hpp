@@ -84,6 +84,25 @@ struct FinalTurns {
   std::array<Turn, kHeadingCount> fromHeading;  ///< fastestTurn(headingYaw(k), yaw)
 };
 
+class TravelTimeField;
+
+/// The FinalTurns of the last few yaws asked of one field: a grid's cells need few distinct yaws
+/// (one per table edge), often interleaved, and each FinalTurns costs 8 angle normalisations.
+/// Not thread-safe; keep one per loop.
+class FinalTurnsCache {
+ public:
+  explicit FinalTurnsCache(const TravelTimeField& field) : field_(&field) {}
+  /// field.finalTurns(yaw), computed once per yaw while it stays among the last 8 yaws.
+  /// @throws PreconditionError for a non-finite yaw
+  const FinalTurns& operator()(double yaw);
+
+ private:
+  const TravelTimeField* field_;
+  std::array<FinalTurns, 8> turns_{};
+  int size_ = 0;
+  int next_ = 0;  // the slot replaced next when all are used
+};
+
 /// Per-cell travel costs for the required yaw of each cell.
 struct TravelCostGrids {
   Grid seconds;  ///< [s], +inf unreachable

@@ -95,6 +95,23 @@ PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probabil
 PlaceChoice bestByProbability(const Grid& utility, const Grid& probability, const Grid& seconds,
                               const Grid* joules, const Grid* requiredYaw);
 
+/// The grids and choices of a utility-based ARPlace seen from one travel-time field.
+struct UtilityGrids {
+  TravelCostGrids costs;     ///< per cell, for its required yaw
+  Grid joules;               ///< energy per cell [J]
+  Grid utility;              ///< eq. 6.1 [s]
+  PlaceChoice byUtility;     ///< (x_u*, y_u*), u*
+  PlaceChoice byProbability; ///< (x_p*, y_p*) with its utility and travel time
+};
+
+/// field.costGridsInto(requiredYaw), energyGrid, utilityGrid, bestByUtility and bestByProbability
+/// in one pass over the cells, into `out` (its buffers are re-used): the same grids and choices,
+/// bit for bit, as those five calls in turn (`joules` given to both selectors).
+/// @throws PreconditionError if the geometries differ, a weight is negative or not finite, the
+///         charge power is not positive while w_E > 0, or a required yaw is infinite
+void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                         const TaskWeights& weights, const EnergyModel& energy, UtilityGrids& out);
+
 /// The required final yaw of each cell of an ARPlace: the yaw of a robot facing the edge that
 /// gave the cell its probability (ArplaceSource::yaw); NaN where the cell has no source (p = 0).
 Grid requiredYawGrid(const ObjectArplace& arplace);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -332,6 +333,65 @@ TEST(BestByUtilityFrom, EqualsTheDenseChoiceBitForBit) {
   EXPECT_FALSE(bestByUtilityFrom(field, Grid(g, 0.0f), Grid(g, 0.0f), weights(30, 1), EnergyModel{}).found);
   EXPECT_THROW(bestByUtilityFrom(field, Grid(GridGeometry::covering(0, 0, 1, 1, 0.05)),
                                  Grid(GridGeometry::covering(0, 0, 1, 1, 0.05)), weights(30, 1), EnergyModel{}),
+               PreconditionError);
+}
+
+TEST(EvaluateUtilityInto, EqualsTheFiveStepsBitForBit) {
+  // As above, with many distinct yaws (more than the turn cache holds) and one output re-used
+  // over every trial.
+  Scene scene;
+  scene.robot.pose = Pose2{4.5, 3.9, -kPi / 2};
+  scene.tables.push_back(Table::rectangle("t", Pose2{3.1, 1.7, kPi / 2}, 1.2, 0.8));
+  scene.obstacles.push_back({"chair", Pose2{2.3, 1.1, 0.3}, 0.45, 0.45, std::nullopt});
+  const GridGeometry g = GridGeometry::covering(1.0, 0.0, 5.5, 4.5, 0.05);
+  const Grid blocked = blockedCells(scene, g, 0.25);
+  const TravelTimeField field = computeTravelTime(blocked, scene.robot.pose);
+  const auto sameBits = [](const Grid& a, const Grid& b) {
+    return a.geometry() == b.geometry() &&
+           std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
+  };
+  const auto sameChoice = [](const PlaceChoice& a, const PlaceChoice& b) {
+    const bool sameYaw = a.yaw == b.yaw || (std::isnan(a.yaw) && std::isnan(b.yaw));
+    const bool sameJoules = a.joules == b.joules || (std::isnan(a.joules) && std::isnan(b.joules));
+    return a.found == b.found && a.ix == b.ix && a.iy == b.iy && a.utility == b.utility && a.p == b.p &&
+           a.seconds == b.seconds && sameJoules && sameYaw && a.x == b.x && a.y == b.y;
+  };
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  UtilityGrids fused;
+  for (int trial = 0; trial < 12; ++trial) {
+    Grid p(g, 0.0f);
+    Grid yaw(g, std::numeric_limits<float>::quiet_NaN());
+    const int yawCount = trial % 2 == 0 ? 4 : 40;
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (unit(rng) > 0.1) continue;
+        p.at(ix, iy) = trial % 3 == 0 ? 0.5f : static_cast<float>(unit(rng));  // ties in p
+        const int k = static_cast<int>(unit(rng) * yawCount);
+        if (unit(rng) < 0.8) yaw.at(ix, iy) = static_cast<float>(-kPi + 2.0 * kPi * k / yawCount);
+      }
+    const TaskWeights w = weights(30.0, trial % 4 == 0 ? 0.0 : 0.2 * trial, trial % 5 == 0 ? 0.5 : 0.0);
+    const EnergyModel energy;
+    const TravelCostGrids costs = field.costGrids(yaw);
+    const Grid joules = energyGrid(costs, energy);
+    const Grid u = utilityGrid(p, costs.seconds, &joules, w, energy);
+    evaluateUtilityInto(field, p, yaw, w, energy, fused);
+    EXPECT_TRUE(sameBits(fused.costs.seconds, costs.seconds)) << trial;
+    EXPECT_TRUE(sameBits(fused.costs.metres, costs.metres)) << trial;
+    EXPECT_TRUE(sameBits(fused.costs.radians, costs.radians)) << trial;
+    EXPECT_TRUE(sameBits(fused.joules, joules)) << trial;
+    EXPECT_TRUE(sameBits(fused.utility, u)) << trial;
+    EXPECT_TRUE(sameChoice(fused.byUtility, bestByUtility(u, p, costs.seconds, &joules, &yaw))) << trial;
+    EXPECT_TRUE(sameChoice(fused.byProbability, bestByProbability(u, p, costs.seconds, &joules, &yaw))) << trial;
+  }
+  // Nothing with p > 0: neither choice is found, the grids are still filled.
+  evaluateUtilityInto(field, Grid(g, 0.0f), Grid(g, 0.0f), weights(30, 1), EnergyModel{}, fused);
+  EXPECT_FALSE(fused.byUtility.found);
+  EXPECT_FALSE(fused.byProbability.found);
+  EXPECT_TRUE(std::isfinite(fused.costs.seconds.at(60, 70)));
+  Grid infiniteYaw(g, 0.0f);
+  infiniteYaw.at(3, 3) = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(evaluateUtilityInto(field, Grid(g, 0.0f), infiniteYaw, weights(30, 1), EnergyModel{}, fused),
                PreconditionError);
 }
 
