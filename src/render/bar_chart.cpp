@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <memory>
 
 namespace arplace::render {
 namespace {
@@ -57,10 +55,6 @@ double yPixel(const BarChart& c, const Layout& l, double v) {
   return l.top + l.height * (1.0 - t);
 }
 
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, double anchor = 0.0, bool bold = false) {
-  chartText(cr, s, x, y, size, anchor, bold);
-}
-
 }  // namespace
 
 std::vector<std::vector<BarRect>> barRects(const BarChart& chart, int width, int height) {
@@ -89,34 +83,9 @@ std::string renderBarChartPng(const BarChart& chart, int width, int height) {
   check(chart, width, height);
   const Layout l = layout(chart, width, height);
   const std::vector<std::vector<BarRect>> rects = barRects(chart, width, height);
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
-  std::unique_ptr<cairo_t, ContextDeleter> context(cairo_create(surface.get()));
-  cairo_t* cr = context.get();
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS)
-    throw Error(std::string("cannot create the bar chart: ") + cairo_status_to_string(cairo_status(cr)));
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-
-  // Grid lines and y ticks.
-  const double span = chart.yMax - chart.yMin;
-  // 1, 2 or 5 times a power of ten, at most 10 intervals.
-  const double decade = std::pow(10.0, std::floor(std::log10(span / 10.0)));
-  double step = 10.0 * decade;
-  for (double m : {1.0, 2.0, 5.0})
-    if (span / (m * decade) <= 10.0 + 1e-9) {
-      step = m * decade;
-      break;
-    }
-  cairo_set_line_width(cr, 1.0);
-  for (double v = std::ceil(chart.yMin / step - 1e-9) * step; v <= chart.yMax + 1e-9 * step; v += step) {
-    const double y = std::round(yPixel(chart, l, v)) + 0.5;
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, l.left, y);
-    cairo_line_to(cr, l.left + l.width, y);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, tickLabel(v, step), l.left - 8.0, y + 4.0, 12.0, 1.0);
-  }
+  Canvas canvas(width, height, "the bar chart");
+  cairo_t* cr = canvas.cr();
+  drawYGrid(cr, chart.yMin, chart.yMax, l.left, l.width, [&](double v) { return yPixel(chart, l, v); });
 
   // Bars and error bars.
   for (std::size_t g = 0; g < chart.groups.size(); ++g) {
@@ -145,42 +114,25 @@ std::string renderBarChartPng(const BarChart& chart, int width, int height) {
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
     const double centre = l.left + (static_cast<double>(g) + 0.5) * l.groupWidth;
-    text(cr, chart.groups[g], centre, l.top + l.height + 18.0, 12.0, 0.5);
+    chartText(cr, chart.groups[g], centre, l.top + l.height + 18.0, 12.0, 0.5);
     if (!chart.groupNotes.empty() && !chart.groupNotes[g].empty())
-      text(cr, chart.groupNotes[g], centre, l.top - 6.0, 11.0, 0.5);
+      chartText(cr, chart.groupNotes[g], centre, l.top - 6.0, 11.0, 0.5);
   }
 
-  // Axes, labels, title, legend.
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1.0);
-  cairo_rectangle(cr, l.left + 0.5, l.top + 0.5, l.width, l.height);
-  cairo_stroke(cr);
-  if (!chart.title.empty()) text(cr, chart.title, 0.5 * width, 24.0, 16.0, 0.5, true);
-  if (!chart.xLabel.empty()) text(cr, chart.xLabel, l.left + 0.5 * l.width, l.top + l.height + 40.0, 13.0, 0.5);
-  if (!chart.yLabel.empty()) {
-    cairo_save(cr);
-    cairo_translate(cr, 18.0, l.top + 0.5 * l.height);
-    cairo_rotate(cr, -kPi / 2.0);
-    text(cr, chart.yLabel, 0.0, 0.0, 13.0, 0.5);
-    cairo_restore(cr);
-  }
+  chartFrame(cr, l.left, l.top, l.width, l.height, width, chart.title, chart.xLabel, chart.yLabel);
   double x = l.left;
   for (const BarSeries& s : chart.series) {
     cairo_set_source_rgb(cr, s.colour.r, s.colour.g, s.colour.b);
     cairo_rectangle(cr, x, l.legendTop, 14.0, 14.0);
     cairo_fill(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, s.name, x + 20.0, l.legendTop + 12.0, 12.0);
+    chartText(cr, s.name, x + 20.0, l.legendTop + 12.0, 12.0);
     cairo_text_extents_t ext;
     cairo_text_extents(cr, s.name.c_str(), &ext);
     x += 40.0 + ext.x_advance;
   }
 
-  cairo_surface_flush(surface.get());
-  std::string png;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), appendToString, &png);
-  if (status != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot encode the bar chart as PNG: ") + cairo_status_to_string(status));
-  return png;
+  return canvas.png();
 }
 
 void writeBarChartPng(const BarChart& chart, const std::filesystem::path& path, int width, int height) {

@@ -119,8 +119,8 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   // The legend's width from its longest line.
   double legendWidth = 0.0;
   {
-    std::unique_ptr<cairo_surface_t, SurfaceDeleter> probe(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1));
-    std::unique_ptr<cairo_t, ContextDeleter> pc(cairo_create(probe.get()));
+    SurfacePtr probe(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1));
+    ContextPtr pc(cairo_create(probe.get()));
     cairo_select_font_face(pc.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(pc.get(), 11);
     for (const auto& [key, entry] : entries) {
@@ -134,12 +134,9 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   const double plotW = (xmax - xmin) * ppm, plotH = (ymax - ymin) * ppm;
   const int width = static_cast<int>(std::ceil(left + plotW + right));
   const int height = static_cast<int>(std::ceil(top + std::max(plotH, 24.0 * static_cast<double>(entries.size()) + 20.0) + bottom));
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
-  std::unique_ptr<cairo_t, ContextDeleter> context(cairo_create(surface.get()));
-  cairo_t* cr = context.get();
+  Canvas canvas(width, height, "the experience picture");
+  cairo_t* cr = canvas.cr();
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   const auto px = [&](double x) { return left + (x - xmin) * ppm; };
   const auto py = [&](double y) { return top + (ymax - y) * ppm; };
 
@@ -207,12 +204,7 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
     ly += 20;
   }
 
-  cairo_surface_flush(surface.get());
-  std::string png;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), appendToString, &png);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw Error(std::string("cannot encode the experience picture as PNG: ") + cairo_status_to_string(status));
-  return png;
+  return canvas.png();
 }
 
 void writeExperiencePng(const std::vector<Experience>& rows, const std::filesystem::path& path,

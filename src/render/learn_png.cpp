@@ -29,30 +29,6 @@ constexpr Rgb kGrey{0.55, 0.55, 0.55};
 
 using namespace cairo_support;
 
-/// A white canvas; png() encodes it.
-class Canvas {
- public:
-  Canvas(int width, int height)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)), cr_(cairo_create(surface_.get())) {
-    if (cairo_status(cr_.get()) != CAIRO_STATUS_SUCCESS)
-      throw Error(std::string("cannot create the picture: ") + cairo_status_to_string(cairo_status(cr_.get())));
-    cairo_set_source_rgb(cr_.get(), 1, 1, 1);
-    cairo_paint(cr_.get());
-  }
-  cairo_t* cr() const { return cr_.get(); }
-  std::string png() {
-    cairo_surface_flush(surface_.get());
-    std::string out;
-    const cairo_status_t status = cairo_surface_write_to_png_stream(surface_.get(), appendToString, &out);
-    if (status != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot encode the picture as PNG: ") + cairo_status_to_string(status));
-    return out;
-  }
-
- private:
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
-  std::unique_ptr<cairo_t, ContextDeleter> cr_;
-};
-
 void colour(cairo_t* cr, const Rgb& c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
 
 void text(cairo_t* cr, const std::string& s, double x, double y, double size, bool centre = false, bool bold = false) {

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 
 namespace arplace::render {
 namespace {
@@ -58,18 +57,6 @@ Vector2 toPixel(const LineChart& c, const Layout& l, double x, double y) {
   return {l.left + l.width * xFraction(c, x), l.top + l.height * (1.0 - ty)};
 }
 
-void text(cairo_t* cr, const std::string& s, double x, double y, double size, double anchor = 0.0, bool bold = false) {
-  chartText(cr, s, x, y, size, anchor, bold);
-}
-
-// 1, 2 or 5 times a power of ten, at most 10 intervals over span.
-double niceStep(double span) {
-  const double decade = std::pow(10.0, std::floor(std::log10(span / 10.0)));
-  for (double m : {1.0, 2.0, 5.0})
-    if (span / (m * decade) <= 10.0 + 1e-9) return m * decade;
-  return 10.0 * decade;
-}
-
 std::vector<double> xTicks(const LineChart& c) {
   std::vector<double> out;
   if (!c.logX) {
@@ -105,26 +92,10 @@ Vector2 linePoint(const LineChart& chart, double x, double y, int width, int hei
 std::string renderLineChartPng(const LineChart& chart, int width, int height) {
   check(chart, width, height);
   const Layout l = layout(chart, width, height);
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
-  std::unique_ptr<cairo_t, ContextDeleter> context(cairo_create(surface.get()));
-  cairo_t* cr = context.get();
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS)
-    throw Error(std::string("cannot create the line chart: ") + cairo_status_to_string(cairo_status(cr)));
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-
+  Canvas canvas(width, height, "the line chart");
+  cairo_t* cr = canvas.cr();
   // Grid lines and ticks.
-  cairo_set_line_width(cr, 1.0);
-  const double yStep = niceStep(chart.yMax - chart.yMin);
-  for (double v = std::ceil(chart.yMin / yStep - 1e-9) * yStep; v <= chart.yMax + 1e-9 * yStep; v += yStep) {
-    const double y = std::round(toPixel(chart, l, chart.xMin, v).y()) + 0.5;
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    cairo_move_to(cr, l.left, y);
-    cairo_line_to(cr, l.left + l.width, y);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, tickLabel(v, yStep), l.left - 8.0, y + 4.0, 12.0, 1.0);
-  }
+  drawYGrid(cr, chart.yMin, chart.yMax, l.left, l.width, [&](double v) { return toPixel(chart, l, chart.xMin, v).y(); });
   for (double v : xTicks(chart)) {
     const double x = std::round(toPixel(chart, l, v, chart.yMin).x()) + 0.5;
     cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
@@ -132,7 +103,7 @@ std::string renderLineChartPng(const LineChart& chart, int width, int height) {
     cairo_line_to(cr, x, l.top + l.height);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, xTickLabel(chart, v), x, l.top + l.height + 18.0, 12.0, 0.5);
+    chartText(cr, xTickLabel(chart, v), x, l.top + l.height + 18.0, 12.0, 0.5);
   }
 
   // Clip the data to the plot rectangle.
@@ -198,19 +169,7 @@ std::string renderLineChartPng(const LineChart& chart, int width, int height) {
   cairo_restore(cr);
 
   // Axes, labels, title, legend, note.
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 1.0);
-  cairo_rectangle(cr, l.left + 0.5, l.top + 0.5, l.width, l.height);
-  cairo_stroke(cr);
-  if (!chart.title.empty()) text(cr, chart.title, 0.5 * width, 24.0, 16.0, 0.5, true);
-  if (!chart.xLabel.empty()) text(cr, chart.xLabel, l.left + 0.5 * l.width, l.top + l.height + 40.0, 13.0, 0.5);
-  if (!chart.yLabel.empty()) {
-    cairo_save(cr);
-    cairo_translate(cr, 18.0, l.top + 0.5 * l.height);
-    cairo_rotate(cr, -kPi / 2.0);
-    text(cr, chart.yLabel, 0.0, 0.0, 13.0, 0.5);
-    cairo_restore(cr);
-  }
+  chartFrame(cr, l.left, l.top, l.width, l.height, width, chart.title, chart.xLabel, chart.yLabel);
   double x = l.left;
   for (const LineSeries& s : chart.series) {
     cairo_set_source_rgb(cr, s.colour.r, s.colour.g, s.colour.b);
@@ -226,21 +185,17 @@ std::string renderLineChartPng(const LineChart& chart, int width, int height) {
       cairo_fill(cr);
     }
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, s.name, x + 28.0, l.legendTop + 12.0, 12.0);
+    chartText(cr, s.name, x + 28.0, l.legendTop + 12.0, 12.0);
     cairo_text_extents_t ext;
     cairo_text_extents(cr, s.name.c_str(), &ext);
     x += 48.0 + ext.x_advance;
   }
   if (!chart.note.empty()) {
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    text(cr, chart.note, l.left, l.legendTop + 32.0, 11.0);
+    chartText(cr, chart.note, l.left, l.legendTop + 32.0, 11.0);
   }
 
-  cairo_surface_flush(surface.get());
-  std::string png;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), appendToString, &png);
-  if (status != CAIRO_STATUS_SUCCESS) throw Error(std::string("cannot encode the line chart as PNG: ") + cairo_status_to_string(status));
-  return png;
+  return canvas.png();
 }
 
 void writeLineChartPng(const LineChart& chart, const std::filesystem::path& path, int width, int height) {

@@ -702,11 +702,7 @@ std::string renderGridPng(const Grid& grid, ColorScale scale, const Overlay& ove
   drawTitle(cr, layout, overlay.title);
 
   if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) throw Error(cairoFailure("cannot draw the picture", cairo_status(cr)));
-  cairo_surface_flush(surface.get());
-  std::string png;
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), appendToString, &png);
-  if (status != CAIRO_STATUS_SUCCESS) throw Error(cairoFailure("cannot encode the picture as PNG", status));
-  return png;
+  return encodePng(surface.get(), "the picture");
 }
 
 void writeGridPng(const Grid& grid, const std::filesystem::path& path, ColorScale scale, const Overlay& overlay,
