@@ -378,12 +378,19 @@ TEST(TravelTime, BoundedRunsAreExactUpToTheirLimitAndResumeToTheCompleteField) {
         }
         // A cell's cost with its final turn is exact when it is within the limit.
         const TravelCost c = part.costTo(x, y, 0.3);
-        if (c.seconds <= limit) EXPECT_EQ(c.seconds, full.costTo(x, y, 0.3).seconds);
-        else EXPECT_GT(full.costTo(x, y, 0.3).seconds, limit);
+        if (c.seconds <= limit) {
+          EXPECT_EQ(c.seconds, full.costTo(x, y, 0.3).seconds);
+        } else {
+          EXPECT_GT(full.costTo(x, y, 0.3).seconds, limit);
+        }
       }
     EXPECT_GT(later, 0);
-    if (limit >= 3.0) EXPECT_GE(exact, 1);  // the start cell turning to its nearest heading
-    if (limit >= 17.5) EXPECT_GT(exact, 100);
+    if (limit >= 3.0) {
+      EXPECT_GE(exact, 1);  // the start cell turning to its nearest heading
+    }
+    if (limit >= 17.5) {
+      EXPECT_GT(exact, 100);
+    }
     planner.resume(limit + 0.5, part);
     EXPECT_EQ(part.exactUpTo(), limit + 0.5);
     planner.resume(limit, part);  // an earlier limit changes nothing
