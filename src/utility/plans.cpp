@@ -260,9 +260,10 @@ struct Evaluator {
         return nullptr;
       }
       // The limit at which the best cell so far would beat the bound (with a second of margin),
-      // but at least twice the last one.
-      const double needed = c.found ? (pLater * world.task.wSuccess - c.utility) / wT + 1.0 : 0.0;
-      limit = std::max(2.0 * limit, needed);
+      // but at least a quarter beyond the last one (a few resumes at most), or twice the last
+      // limit while no cell is found.
+      const double needed = (pLater * world.task.wSuccess - c.utility) / wT + 1.0;
+      limit = c.found ? std::max(1.25 * limit, needed) : 2.0 * limit;
       planner.resume(limit, *f);
     }
     if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
