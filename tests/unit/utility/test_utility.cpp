@@ -292,16 +292,23 @@ TEST(EvaluatePlaceUtility, TradesSuccessForTimeAroundATable) {
 }
 
 
-TEST(BestByUtilityFrom, EqualsTheDenseChoiceBitForBit) {
-  // A table and an obstacle, random sparse probabilities with random yaws (some NaN: any yaw), a
-  // few exact ties; every weight combination.
+// A table and a chair in a 4.5 m x 4.5 m room at 5 cm, and the travel time from a robot at its
+// north side (for the sparse-versus-dense comparisons below).
+GridGeometry tableWorldGeometry() { return GridGeometry::covering(1.0, 0.0, 5.5, 4.5, 0.05); }
+
+TravelTimeField tableWorldField() {
   Scene scene;
   scene.robot.pose = Pose2{4.5, 3.9, -kPi / 2};
   scene.tables.push_back(Table::rectangle("t", Pose2{3.1, 1.7, kPi / 2}, 1.2, 0.8));
   scene.obstacles.push_back({"chair", Pose2{2.3, 1.1, 0.3}, 0.45, 0.45, std::nullopt});
-  const GridGeometry g = GridGeometry::covering(1.0, 0.0, 5.5, 4.5, 0.05);
-  const Grid blocked = blockedCells(scene, g, 0.25);
-  const TravelTimeField field = computeTravelTime(blocked, scene.robot.pose);
+  return computeTravelTime(blockedCells(scene, tableWorldGeometry(), 0.25), scene.robot.pose);
+}
+
+TEST(BestByUtilityFrom, EqualsTheDenseChoiceBitForBit) {
+  // A table and an obstacle, random sparse probabilities with random yaws (some NaN: any yaw), a
+  // few exact ties; every weight combination.
+  const GridGeometry g = tableWorldGeometry();
+  const TravelTimeField field = tableWorldField();
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
@@ -339,13 +346,8 @@ TEST(BestByUtilityFrom, EqualsTheDenseChoiceBitForBit) {
 TEST(EvaluateUtilityInto, EqualsTheFiveStepsBitForBit) {
   // As above, with many distinct yaws (more than the turn cache holds) and one output re-used
   // over every trial.
-  Scene scene;
-  scene.robot.pose = Pose2{4.5, 3.9, -kPi / 2};
-  scene.tables.push_back(Table::rectangle("t", Pose2{3.1, 1.7, kPi / 2}, 1.2, 0.8));
-  scene.obstacles.push_back({"chair", Pose2{2.3, 1.1, 0.3}, 0.45, 0.45, std::nullopt});
-  const GridGeometry g = GridGeometry::covering(1.0, 0.0, 5.5, 4.5, 0.05);
-  const Grid blocked = blockedCells(scene, g, 0.25);
-  const TravelTimeField field = computeTravelTime(blocked, scene.robot.pose);
+  const GridGeometry g = tableWorldGeometry();
+  const TravelTimeField field = tableWorldField();
   const auto sameBits = [](const Grid& a, const Grid& b) {
     return a.geometry() == b.geometry() &&
            std::memcmp(a.data().data(), b.data().data(), a.data().size() * sizeof(float)) == 0;
