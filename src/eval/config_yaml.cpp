@@ -7,22 +7,42 @@
 #include "arplace/io/robot_yaml.hpp"
 #include "arplace/io/scene_yaml.hpp"
 #include "arplace/sim/gather.hpp"
+#include "../io/strict_yaml.hpp"
 #include "exploration_sections.hpp"
-#include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <cmath>
-#include <initializer_list>
-#include <limits>
 #include <utility>
 
 namespace arplace {
 namespace {
-using namespace eval_yaml;
+using namespace io::detail;
+
+/// [min, max] or a single number (min = max).
+UniformRange range(const Reader& r, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    const double v = r.number(n, path);
+    return {v, v};
+  }
+  const auto s = r.sequence(n, path, 2, "[min, max]");
+  const UniformRange out{r.number(s[0], at(path, 0)), r.number(s[1], at(path, 1))};
+  if (out.min > out.max) r.fail(path, "min " + s[0].Scalar() + " must be <= max " + s[1].Scalar(), n);
+  return out;
+}
+
+/// A list of standard deviations (>= 0, at most 100 levels) or a single number.
+std::vector<double> sigmas(const Reader& r, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) return {r.nonNegative(n, path)};
+  const auto s = r.sequence(n, path);
+  if (s.empty()) r.fail(path, "at least one level", n);
+  if (s.size() > 100) r.fail(path, "at most 100 levels, got " + std::to_string(s.size()), n);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < s.size(); ++i) out.push_back(r.nonNegative(s[i], at(path, i)));
+  return out;
+}
 
 void parseMujocoOptions(const Reader& r, const YAML::Node& n, const std::string& path, MujocoEpisodeOptions& o) {
   if (n.IsNull()) return;
@@ -71,16 +91,16 @@ void parseSweeps(const Reader& r, const YAML::Node& n, PlacementConfig& p) {
   if (auto v = m.get("object")) {
     const MapView s(r, *v, "placement.sweeps.object", {"sigma_obj", "sigma_rob"});
     const double rob = r.nonNegative(s.require("sigma_rob"), s.path("sigma_rob"));
-    for (double obj : r.sigmas(s.require("sigma_obj"), s.path("sigma_obj"))) p.levels.push_back({SweepKind::Object, obj, rob});
+    for (double obj : sigmas(r, s.require("sigma_obj"), s.path("sigma_obj"))) p.levels.push_back({SweepKind::Object, obj, rob});
   }
   if (auto v = m.get("robot")) {
     const MapView s(r, *v, "placement.sweeps.robot", {"sigma_obj", "sigma_rob"});
     const double obj = r.nonNegative(s.require("sigma_obj"), s.path("sigma_obj"));
-    for (double rob : r.sigmas(s.require("sigma_rob"), s.path("sigma_rob"))) p.levels.push_back({SweepKind::Robot, obj, rob});
+    for (double rob : sigmas(r, s.require("sigma_rob"), s.path("sigma_rob"))) p.levels.push_back({SweepKind::Robot, obj, rob});
   }
   if (auto v = m.get("both")) {
     const MapView s(r, *v, "placement.sweeps.both", {"sigma"});
-    for (double sigma : r.sigmas(s.require("sigma"), s.path("sigma"))) p.levels.push_back({SweepKind::Both, sigma, sigma});
+    for (double sigma : sigmas(r, s.require("sigma"), s.path("sigma"))) p.levels.push_back({SweepKind::Both, sigma, sigma});
   }
 }
 
@@ -109,18 +129,18 @@ PlacementConfig parsePlacement(const Reader& r, const YAML::Node& n) {
   }
   if (auto v = m.get("object")) {
     const MapView o(r, *v, "placement.object", {"dx", "dpsi"});
-    if (auto x = o.get("dx")) p.objectDx = r.range(*x, o.path("dx"));
+    if (auto x = o.get("dx")) p.objectDx = range(r, *x, o.path("dx"));
     if (auto x = o.get("dpsi")) {
-      p.objectDpsi = r.range(*x, o.path("dpsi"));
+      p.objectDpsi = range(r, *x, o.path("dpsi"));
       if (p.objectDpsi.max - p.objectDpsi.min > 2.0 * kPi + 1e-9)
         r.fail(o.path("dpsi"), "an angle range must span at most 2 pi rad", *x);
     }
   }
   if (auto v = m.get("start")) {
     const MapView o(r, *v, "placement.start", {"dx", "dy", "yaw"});
-    if (auto x = o.get("dx")) p.startDx = r.range(*x, o.path("dx"));
-    if (auto x = o.get("dy")) p.startDy = r.range(*x, o.path("dy"));
-    if (auto x = o.get("yaw")) p.startYaw = r.range(*x, o.path("yaw"));
+    if (auto x = o.get("dx")) p.startDx = range(r, *x, o.path("dx"));
+    if (auto x = o.get("dy")) p.startDy = range(r, *x, o.path("dy"));
+    if (auto x = o.get("yaw")) p.startYaw = range(r, *x, o.path("yaw"));
   }
   if (auto v = m.get("sigma_obj_yaw")) p.sigmaObjYaw = r.nonNegative(*v, m.path("sigma_obj_yaw"));
   if (auto v = m.get("sigma_rob_yaw")) p.sigmaRobYaw = r.nonNegative(*v, m.path("sigma_rob_yaw"));
@@ -146,7 +166,7 @@ PlacementConfig parsePlacement(const Reader& r, const YAML::Node& n) {
     }
     if (auto x = o.get("dx_min")) p.candidates.dxMin = r.number(*x, o.path("dx_min"));
     if (auto x = o.get("dy")) {
-      const UniformRange dy = r.range(*x, o.path("dy"));
+      const UniformRange dy = range(r, *x, o.path("dy"));
       p.candidates.dyMin = dy.min;
       p.candidates.dyMax = dy.max;
     }
@@ -157,15 +177,12 @@ PlacementConfig parsePlacement(const Reader& r, const YAML::Node& n) {
 
 PoseLine parsePoseLine(const Reader& r, const YAML::Node& n, const std::string& path, PoseLine line) {
   const MapView m(r, n, path, {"from", "to", "yaw", "count"});
-  auto point = [&](const char* key, double& x, double& y) {
-    const std::string p = m.path(key);
-    const auto s = r.sequence(m.require(key), p);
-    if (s.size() != 2) r.fail(p, "expected [x, y] (2 numbers), got " + std::to_string(s.size()) + " entries", m.require(key));
-    x = r.number(s[0], at(p, 0));
-    y = r.number(s[1], at(p, 1));
-  };
-  point("from", line.x0, line.y0);
-  point("to", line.x1, line.y1);
+  const Vector2 from = r.point(m.require("from"), m.path("from"));
+  const Vector2 to = r.point(m.require("to"), m.path("to"));
+  line.x0 = from.x();
+  line.y0 = from.y();
+  line.x1 = to.x();
+  line.y1 = to.y();
   if (auto v = m.get("yaw")) line.yaw = r.number(*v, m.path("yaw"));
   if (auto v = m.get("count")) line.count = static_cast<int>(r.integer(*v, m.path("count"), 1, 1000));
   return line;
@@ -204,11 +221,10 @@ UtilityStudyConfig parseUtility(const Reader& r, const YAML::Node& n, std::files
   return u;
 }
 
-// A world pose [x, y, yaw].
+// A world pose [x, y, yaw], the yaw as written.
 Pose2 parsePose(const Reader& r, const YAML::Node& n, const std::string& path) {
-  const auto s = r.sequence(n, path);
-  if (s.size() != 3) r.fail(path, "expected [x, y, yaw] (3 numbers), got " + std::to_string(s.size()) + " entries", n);
-  return Pose2{r.number(s[0], at(path, 0)), r.number(s[1], at(path, 1)), r.number(s[2], at(path, 2))};
+  const Eigen::Vector3d v = r.triple(n, path, "[x, y, yaw]");
+  return Pose2{v.x(), v.y(), v.z()};
 }
 
 TwoObjectsConfig parseTwoObjects(const Reader& r, const YAML::Node& n, std::filesystem::path& scene,
@@ -223,9 +239,7 @@ TwoObjectsConfig parseTwoObjects(const Reader& r, const YAML::Node& n, std::file
   if (auto v = m.get("second_yaw")) c.secondYaw = r.number(*v, m.path("second_yaw"));
   if (auto v = m.get("direction")) {
     const std::string p = m.path("direction");
-    const auto s = r.sequence(*v, p);
-    if (s.size() != 2) r.fail(p, "expected [x, y] (2 numbers), got " + std::to_string(s.size()) + " entries", *v);
-    const Vector2 d(r.number(s[0], at(p, 0)), r.number(s[1], at(p, 1)));
+    const Vector2 d = r.point(*v, p);
     if (!(d.norm() > 1e-9)) r.fail(p, "must not be the zero vector", *v);
     c.direction = d / d.norm();
   }
@@ -260,26 +274,14 @@ TwoObjectsConfig parseTwoObjects(const Reader& r, const YAML::Node& n, std::file
   return c;
 }
 
-}  // namespace
-
-EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
-  const Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw InvalidInput(source, "", "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ", column " +
-                                       std::to_string(e.mark.column + 1) + ")");
-  }
-  if (!root || root.IsNull()) throw InvalidInput(source, "", "empty configuration");
+EvaluationConfig parseRoot(const Reader& r, const YAML::Node& root, std::string_view source,
+                           const std::filesystem::path& baseDir) {
   const MapView m(r, root, "",
                   {"version", "seed", "robot", "models", "capability_map", "object", "grasp", "arm", "runner", "placement",
                    "utility", "two_objects", "exploration"});
   EvaluationConfig config;
   config.source = std::string(source);
-  if (auto v = m.get("version"))
-    if (r.integer(*v, "version", std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()) != 1)
-      r.fail("version", "unsupported version " + describe(*v) + " (expected 1)", *v);
+  if (auto v = m.get("version")) r.version(*v);
   const std::uint64_t seed = r.unsignedInteger(m.require("seed"), "seed");
   config.robot = baseDir / r.name(m.require("robot"), "robot");
   config.models = baseDir / r.name(m.require("models"), "models");
@@ -317,6 +319,14 @@ EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view s
     config.twoObjects = std::move(t);
   }
   return config;
+}
+
+}  // namespace
+
+EvaluationConfig parseEvaluationConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
+  return io::detail::parseDocument(yaml, source, "an evaluation config map", [&](const Reader& r, const YAML::Node& root) {
+    return parseRoot(r, root, source, baseDir);
+  });
 }
 
 EvaluationConfig loadEvaluationConfig(const std::filesystem::path& path) {

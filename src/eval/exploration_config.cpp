@@ -9,20 +9,12 @@
 
 namespace arplace {
 
-using eval_yaml::at;
-using eval_yaml::describe;
-using eval_yaml::MapView;
-using eval_yaml::Reader;
+using io::detail::at;
+using io::detail::describe;
+using io::detail::MapView;
+using io::detail::Reader;
 
 namespace {
-
-bool boolean(const Reader& r, const YAML::Node& n, const std::string& path) {
-  if (n.IsScalar() && Reader::plainOrNumericTag(n)) {
-    if (n.Scalar() == "true") return true;
-    if (n.Scalar() == "false") return false;
-  }
-  r.fail(path, "expected true or false, got " + describe(n), n);
-}
 
 double within(const Reader& r, const YAML::Node& n, const std::string& path, double lo, double hi, bool openLow) {
   const double v = r.number(n, path);
@@ -76,7 +68,7 @@ ExplorationStudyConfig parseExplorationSection(const Reader& r, const YAML::Node
     }
   }
   c.orientationFree = c.grasp == "top";
-  if (auto v = m.get("orientation_free")) c.orientationFree = boolean(r, *v, m.path("orientation_free"));
+  if (auto v = m.get("orientation_free")) c.orientationFree = r.boolean(*v, m.path("orientation_free"));
   if (auto v = m.get("energy")) c.energy = within(r, *v, m.path("energy"), 0.0, 1.0, true);
   bool objectGiven = false;
   if (auto v = m.get("human")) {

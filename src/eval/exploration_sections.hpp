@@ -6,8 +6,8 @@
 /// exploration_executed.png. Self-contained so that config_yaml.cpp, cmd_evaluate.cpp and
 /// report.cpp can call it. Not installed.
 
+#include "../io/strict_yaml.hpp"
 #include "arplace/eval/exploration.hpp"
-#include "yaml_reader.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -34,11 +34,11 @@ namespace arplace {
 ///           approach_weight: 0, ring: 0.05, samples_per_ring: 0}
 /// ```
 ///
-/// with the strict rules of yaml_reader.hpp. The seed is not part of the section: the caller sets
-/// `seed` from the config's top level.
+/// with the strict rules of src/io/strict_yaml.hpp. The seed is not part of the section: the
+/// caller sets `seed` from the config's top level.
 /// @throws InvalidInput naming the source, the field path ("exploration.human.ring"), the value,
 ///         line and column
-ExplorationStudyConfig parseExplorationSection(const eval_yaml::Reader& reader, const YAML::Node& node,
+ExplorationStudyConfig parseExplorationSection(const io::detail::Reader& reader, const YAML::Node& node,
                                                const std::filesystem::path& baseDir);
 
 /// The study's fragment of summary.json: design counts, baselines, runs, curves and every point.

@@ -3,220 +3,19 @@
 #include "arplace/error.hpp"
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <initializer_list>
-#include <limits>
 #include <utility>
 
 namespace arplace::io {
 namespace {
 
-// The conventions of scene_yaml.cpp: strict maps, numbers in the YAML 1.2 core schema, messages
-// "source: field.path: problem (line L, column C)".
-
-std::string formatNumber(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string quoteForMessage(const std::string& s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
-  }
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
-
-std::string describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return quoteForMessage(n.Scalar());
-    case YAML::NodeType::Sequence: return "a sequence of " + std::to_string(n.size()) + " entries";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Undefined: break;
-  }
-  return "nothing";
-}
-
-std::string location(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  if (m.is_null()) return "";
-  return " (line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1) + ")";
-}
-
-std::string join(std::string_view path, std::string_view key) {
-  if (path.empty()) return std::string(key);
-  return std::string(path) + "." + std::string(key);
-}
-
-std::string at(std::string_view path, std::size_t i) { return std::string(path) + "[" + std::to_string(i) + "]"; }
-
-bool parseDouble(std::string_view text, double& out) {
-  std::string_view t = text;
-  bool negative = false;
-  if (!t.empty() && (t.front() == '+' || t.front() == '-')) {
-    negative = t.front() == '-';
-    t.remove_prefix(1);
-  }
-  if (t.empty() || t.front() == '+' || t.front() == '-') return false;
-  double v = 0.0;
-  const auto res = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
-  if (res.ptr != t.data() + t.size() || res.ec != std::errc()) return false;
-  out = negative ? -v : v;
-  return true;
-}
-
-class Reader {
- public:
-  explicit Reader(std::string_view source) : source_(source) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& problem, const YAML::Node& node) const {
-    throw InvalidInput(source_, field, problem + location(node));
-  }
-
-  static bool plainOrNumericTag(const YAML::Node& n) {
-    const std::string& tag = n.Tag();
-    return tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
-  }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected a number, got " + describe(n), n);
-    double v = 0.0;
-    if (!parseDouble(n.Scalar(), v)) fail(path, "expected a finite number, got " + describe(n), n);
-    if (!std::isfinite(v)) fail(path, "not a finite number: " + describe(n), n);
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (!(v > 0.0)) fail(path, "must be > 0, got " + describe(n), n);
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (v < 0.0) fail(path, "must be >= 0, got " + describe(n), n);
-    return v;
-  }
-
-  std::int64_t integer(const YAML::Node& n, const std::string& path, std::int64_t lo, std::int64_t hi) const {
-    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected an integer, got " + describe(n), n);
-    std::string_view t = n.Scalar();
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-    std::int64_t v = 0;
-    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      fail(path, "expected an integer, got " + describe(n), n);
-    if (v < lo || v > hi)
-      fail(path, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + describe(n), n);
-    return v;
-  }
-
-  std::uint64_t unsignedInteger(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar() || !plainOrNumericTag(n)) fail(path, "expected a non-negative integer, got " + describe(n), n);
-    std::string_view t = n.Scalar();
-    if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-    std::uint64_t v = 0;
-    const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      fail(path, "expected a non-negative 64-bit integer, got " + describe(n), n);
-    return v;
-  }
-
-  std::string name(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "expected a string, got " + describe(n), n);
-    if (n.Scalar().empty()) fail(path, "must not be empty", n);
-    return n.Scalar();
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& path) const {
-    if (n.IsScalar()) {
-      const std::string& s = n.Scalar();
-      if (s == "true" || s == "True" || s == "TRUE") return true;
-      if (s == "false" || s == "False" || s == "FALSE") return false;
-    }
-    fail(path, "expected true or false, got " + describe(n), n);
-  }
-
-  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsSequence()) fail(path, "expected a sequence, got " + describe(n), n);
-    std::vector<YAML::Node> out;
-    for (const YAML::Node& e : n) out.push_back(e);
-    return out;
-  }
-
-  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path, std::size_t size,
-                                   const char* what) const {
-    std::vector<YAML::Node> out = sequence(n, path);
-    if (out.size() != size)
-      fail(path, std::string("expected ") + what + " (" + std::to_string(size) + " numbers), got " +
-                     std::to_string(out.size()) + " entries",
-           n);
-    return out;
-  }
-
-  Vector2 point(const YAML::Node& n, const std::string& path) const {
-    const auto s = sequence(n, path, 2, "[dx, dy]");
-    return {number(s[0], at(path, 0)), number(s[1], at(path, 1))};
-  }
-
- private:
-  std::string_view source_;
-};
-
-class MapView {
- public:
-  MapView(const Reader& r, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
-      : reader_(r), node_(node), path_(std::move(path)) {
-    if (!node.IsMap()) reader_.fail(path_.empty() ? "(top level)" : path_, "expected a map, got " + describe(node), node);
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;
-      if (!key.IsScalar()) reader_.fail(path_, "field names must be strings, got " + describe(key), key);
-      const std::string& k = key.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), std::string_view(k)) == allowed.end()) {
-        std::string known;
-        for (std::string_view a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
-        reader_.fail(join(path_, k), "unknown field (known fields: " + known + ")", key);
-      }
-      for (const auto& e : entries_)
-        if (e.first == k) reader_.fail(join(path_, k), "duplicate field", key);
-      entries_.emplace_back(k, it->second);
-    }
-  }
-
-  std::optional<YAML::Node> get(std::string_view key) const {
-    for (const auto& e : entries_)
-      if (e.first == key && !e.second.IsNull()) return e.second;
-    return std::nullopt;
-  }
-
-  YAML::Node require(std::string_view key) const {
-    for (const auto& e : entries_)
-      if (e.first == key && !e.second.IsNull()) return e.second;
-    reader_.fail(join(path_, key), "missing field", node_);
-  }
-
-  std::string path(std::string_view key) const { return join(path_, key); }
-
-  std::size_t size() const { return entries_.size(); }
-  const std::pair<std::string, YAML::Node>& entry(std::size_t i) const { return entries_[i]; }
-
- private:
-  const Reader& reader_;
-  YAML::Node node_;
-  std::string path_;
-  std::vector<std::pair<std::string, YAML::Node>> entries_;
-};
+// The strict reading of strict_yaml.hpp, shared with the scene, robot and catalog files.
+using namespace detail;
 
 // A range [first, last, step] or a single number (one value).
 DesignRange parseRange(const Reader& r, const YAML::Node& n, const std::string& path, bool angle) {
@@ -271,12 +70,12 @@ HumanBiasedStrategy parseHumanBiased(const Reader& r, const YAML::Node& n, const
     const std::string p = m.path("region");
     const auto s = r.sequence(*m.get("region"), p);
     if (s.size() < 3) r.fail(p, "a region needs at least 3 vertices, got " + std::to_string(s.size()), *m.get("region"));
-    for (std::size_t i = 0; i < s.size(); ++i) hb.region.push_back(r.point(s[i], at(p, i)));
+    for (std::size_t i = 0; i < s.size(); ++i) hb.region.push_back(r.point(s[i], at(p, i), "[dx, dy]"));
     if (!isSimplePolygon(hb.region)) r.fail(p, "not a simple polygon (edges cross or touch)", *m.get("region"));
     if (signedArea(hb.region) < 0.0) std::reverse(hb.region.begin(), hb.region.end());
   } else {
     const char* key = m.get("centre") ? "centre" : "center";
-    const Vector2 c = r.point(*m.get(key), m.path(key));
+    const Vector2 c = r.point(*m.get(key), m.path(key), "[dx, dy]");
     const double radius = r.positive(m.require("radius"), m.path("radius"));
     for (const Vector2& v : regularPolygon(radius, 32)) hb.region.push_back(c + v);
   }
@@ -415,10 +214,7 @@ GatherConfig parseRoot(const Reader& r, const YAML::Node& root, const std::files
   const MapView m(r, root, "",
                   {"version", "robot", "grasp", "arm", "object", "seed", "design", "strategy", "runner", "prefilters"});
   GatherConfig config;
-  if (auto v = m.get("version")) {
-    if (r.integer(*v, "version", std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max()) != 1)
-      r.fail("version", "unsupported version " + describe(*v) + " (expected 1)", *v);
-  }
+  if (auto v = m.get("version")) r.version(*v);
   config.robot = baseDir / r.name(m.require("robot"), "robot");
   {
     const YAML::Node v = m.require("grasp");
@@ -473,22 +269,10 @@ std::optional<std::string> defaultObjectForGrasp(std::string_view grasp) {
 }
 
 GatherConfig parseGatherConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir) {
-  const Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw InvalidInput(source, "", "not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) +
-                                       ", column " + std::to_string(e.mark.column + 1) + ")");
-  }
-  if (!root.IsMap()) r.fail("", "expected a map of gather fields at the top level, got " + describe(root), root);
-  try {
+  return parseDocument(yaml, source, "a map of gather fields", [&](const Reader& r, const YAML::Node& root) {
+    if (!root.IsMap()) r.fail("", "expected a map of gather fields at the top level, got " + describe(root), root);
     return parseRoot(r, root, baseDir);
-  } catch (const InvalidInput&) {
-    throw;
-  } catch (const YAML::Exception& e) {
-    throw InvalidInput(source, "", std::string("malformed YAML: ") + e.what());
-  }
+  });
 }
 
 GatherConfig loadGatherConfig(const std::filesystem::path& path) {

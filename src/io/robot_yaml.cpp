@@ -2,208 +2,21 @@
 
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "strict_yaml.hpp"
 
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
-#include <array>
-#include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <initializer_list>
-#include <limits>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
-#include <vector>
 
 namespace arplace::io {
 namespace {
 
-// Strict reading in the style of src/io/scene_yaml.cpp: known fields only, numbers as numbers,
-// every error names the source, the dotted field path and the value.
-
-enum class NumberParse { Ok, NotANumber, OutOfRange };
-
-NumberParse parseDouble(std::string_view text, double& out) {
-  std::string_view t = text;
-  bool negative = false;
-  if (!t.empty() && (t.front() == '+' || t.front() == '-')) {
-    negative = t.front() == '-';
-    t.remove_prefix(1);
-  }
-  if (t == ".inf" || t == ".Inf" || t == ".INF") {
-    out = negative ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
-    return NumberParse::Ok;
-  }
-  if (t == ".nan" || t == ".NaN" || t == ".NAN") {
-    out = std::numeric_limits<double>::quiet_NaN();
-    return NumberParse::Ok;
-  }
-  if (t.empty() || t.front() == '+' || t.front() == '-') return NumberParse::NotANumber;
-  double v = 0.0;
-  const auto res = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
-  if (res.ptr != t.data() + t.size()) return NumberParse::NotANumber;
-  if (res.ec == std::errc::result_out_of_range) return NumberParse::OutOfRange;
-  if (res.ec != std::errc()) return NumberParse::NotANumber;
-  out = negative ? -v : v;
-  return NumberParse::Ok;
-}
-
-std::string quoteForMessage(const std::string& s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
-  }
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
-
-std::string describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return quoteForMessage(n.Scalar());
-    case YAML::NodeType::Sequence: return "a sequence of " + std::to_string(n.size()) + " entries";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Undefined: break;
-  }
-  return "nothing";
-}
-
-std::string location(const YAML::Node& n) {
-  const YAML::Mark m = n.Mark();
-  if (m.is_null()) return "";
-  return " (line " + std::to_string(m.line + 1) + ", column " + std::to_string(m.column + 1) + ")";
-}
-
-std::string join(std::string_view path, std::string_view key) {
-  if (path.empty()) return std::string(key);
-  return std::string(path) + "." + std::string(key);
-}
-
-std::string at(std::string_view path, std::size_t i) { return std::string(path) + "[" + std::to_string(i) + "]"; }
-
-class Reader {
- public:
-  explicit Reader(std::string_view source) : source_(source) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& problem, const YAML::Node& node) const {
-    throw InvalidInput(source_, field, problem + location(node));
-  }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "expected a number, got " + describe(n), n);
-    if (!plainOrNumericTag(n)) fail(path, "expected a number, got the string " + describe(n), n);
-    double v = 0.0;
-    switch (parseDouble(n.Scalar(), v)) {
-      case NumberParse::NotANumber: fail(path, "expected a number, got " + describe(n), n);
-      case NumberParse::OutOfRange: fail(path, "number out of range: " + describe(n), n);
-      case NumberParse::Ok: break;
-    }
-    if (!std::isfinite(v)) fail(path, "not a finite number: " + describe(n), n);
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (!(v > 0.0)) fail(path, "must be > 0, got " + describe(n), n);
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (v < 0.0) fail(path, "must be >= 0, got " + describe(n), n);
-    return v;
-  }
-
-  std::int64_t integer(const YAML::Node& n, const std::string& path) const {
-    const double v = number(n, path);
-    if (v != std::floor(v) || std::abs(v) > 1e9) fail(path, "expected an integer, got " + describe(n), n);
-    return static_cast<std::int64_t>(v);
-  }
-
-  std::string string(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(path, "expected a string, got " + describe(n), n);
-    return n.Scalar();
-  }
-
-  std::string name(const YAML::Node& n, const std::string& path) const {
-    std::string s = string(n, path);
-    if (s.empty()) fail(path, "must not be empty", n);
-    return s;
-  }
-
-  std::vector<YAML::Node> sequence(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsSequence()) fail(path, "expected a sequence, got " + describe(n), n);
-    std::vector<YAML::Node> out;
-    out.reserve(n.size());
-    for (const YAML::Node& e : n) out.push_back(e);
-    return out;
-  }
-
-  Eigen::Vector3d triple(const YAML::Node& n, const std::string& path, const char* what) const {
-    const auto s = sequence(n, path);
-    if (s.size() != 3)
-      fail(path, std::string("expected ") + what + " (3 numbers), got " + std::to_string(s.size()) + " entries", n);
-    return {number(s[0], at(path, 0)), number(s[1], at(path, 1)), number(s[2], at(path, 2))};
-  }
-
- private:
-  static bool plainOrNumericTag(const YAML::Node& n) {
-    const std::string& tag = n.Tag();
-    return tag == "?" || tag == "tag:yaml.org,2002:float" || tag == "tag:yaml.org,2002:int";
-  }
-
-  std::string_view source_;
-};
-
-class MapView {
- public:
-  MapView(const Reader& r, const YAML::Node& node, std::string path, std::initializer_list<std::string_view> allowed)
-      : reader_(r), node_(node), path_(std::move(path)) {
-    if (!node.IsMap()) reader_.fail(path_.empty() ? "(top level)" : path_, "expected a map, got " + describe(node), node);
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node key = it->first;
-      if (!key.IsScalar()) reader_.fail(path_, "field names must be strings, got " + describe(key), key);
-      const std::string& k = key.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), std::string_view(k)) == allowed.end()) {
-        std::string known;
-        for (std::string_view a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
-        reader_.fail(join(path_, k), "unknown field (known fields: " + known + ")", key);
-      }
-      for (const auto& e : entries_)
-        if (e.first == k) reader_.fail(join(path_, k), "duplicate field", key);
-      entries_.emplace_back(k, it->second);
-    }
-  }
-
-  std::optional<YAML::Node> get(std::string_view key) const {
-    for (const auto& e : entries_)
-      if (e.first == key && !e.second.IsNull()) return e.second;
-    return std::nullopt;
-  }
-
-  YAML::Node require(std::string_view key) const {
-    for (const auto& e : entries_)
-      if (e.first == key) {
-        if (e.second.IsNull()) reader_.fail(join(path_, key), "must not be empty", e.second);
-        return e.second;
-      }
-    reader_.fail(join(path_, key), "missing field", node_);
-  }
-
-  std::string path(std::string_view key) const { return join(path_, key); }
-
- private:
-  const Reader& reader_;
-  YAML::Node node_;
-  std::string path_;
-  std::vector<std::pair<std::string, YAML::Node>> entries_;
-};
+// Strict reading (strict_yaml.hpp): known fields only, numbers as numbers, every error names the
+// source, the dotted field path and the value.
+using namespace detail;
 
 constexpr double kDeg = kPi / 180.0;
 
@@ -300,8 +113,7 @@ ArmDescription parseArm(const Reader& r, const YAML::Node& n, const std::string&
 
 RobotDescription parseRoot(const Reader& r, const YAML::Node& root) {
   const MapView m(r, root, "", {"version", "name", "base", "drive", "arms"});
-  const YAML::Node version = m.require("version");
-  if (r.integer(version, "version") != 1) r.fail("version", "unsupported version " + describe(version) + " (expected 1)", version);
+  r.version(m.require("version"));
   RobotDescription robot;
   robot.name = r.name(m.require("name"), "name");
   {
@@ -339,47 +151,10 @@ RobotDescription parseRoot(const Reader& r, const YAML::Node& root) {
   return robot;
 }
 
-// yaml-cpp's LoadAll can loop forever on some inputs: count documents with a capped event pass.
-class DocumentCounter : public YAML::EventHandler {
- public:
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
-YAML::Node loadSingleDocument(const std::string& text, std::string_view source) {
-  try {
-    std::istringstream in(text);
-    YAML::Parser parser(in);
-    DocumentCounter counter;
-    int documents = 0;
-    while (documents < 2 && parser.HandleNextDocument(counter)) ++documents;
-    if (documents == 0) throw InvalidInput(source, "", "empty document (expected a robot map)");
-    if (documents > 1) throw InvalidInput(source, "", "expected one YAML document, found more");
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (!e.mark.is_null())
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
-    throw InvalidInput(source, "", "not valid YAML" + where + ": " + e.msg);
-  }
-}
-
 }  // namespace
 
 RobotDescription parseRobot(std::string_view yaml, std::string_view source) {
-  const Reader reader(source);
-  try {
-    return parseRoot(reader, loadSingleDocument(std::string(yaml), source));
-  } catch (const YAML::Exception& e) {
-    throw InvalidInput(source, "", std::string("malformed YAML: ") + e.what());
-  }
+  return parseDocument(yaml, source, "a robot map", parseRoot);
 }
 
 RobotDescription loadRobot(const std::filesystem::path& path) { return parseRobot(readFile(path), path.string()); }

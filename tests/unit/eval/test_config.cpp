@@ -106,7 +106,7 @@ TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
       {"trials: 4", "trials: 4\n  colour: red", "eval.yaml: placement.colour: unknown field"},
       {"arm: right", "arm: middle", "eval.yaml: arm: expected right or left, got 'middle'"},
       {"sigma_rob: 0.05", "sigma_rob: -0.05", "eval.yaml: placement.sweeps.object.sigma_rob: must be >= 0, got '-0.05'"},
-      {"[0.0, 0.1]", "[0.0, .nan]", "eval.yaml: placement.sweeps.object.sigma_obj[1]: expected a finite number"},
+      {"[0.0, 0.1]", "[0.0, .nan]", "eval.yaml: placement.sweeps.object.sigma_obj[1]: not a finite number: '.nan'"},
       {"dx: [0.1, 0.3]", "dx: [0.3, 0.1]", "eval.yaml: placement.object.dx: min 0.3 must be <= max 0.1"},
       {"dx: [0.1, 0.3]", "dx: [0.1, 0.3, 0.5]", "eval.yaml: placement.object.dx: expected [min, max]"},
       {"runner: analytic", "runner: gazebo", "eval.yaml: runner: unknown runner 'gazebo'"},
@@ -126,7 +126,7 @@ TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
   EXPECT_NE(errorOf(kGood + "two_objects: {}\n").find("eval.yaml: two_objects.scene: missing field"), std::string::npos)
       << errorOf(kGood + "two_objects: {}\n");
   EXPECT_NE(errorOf("[1, 2").find("eval.yaml: not valid YAML"), std::string::npos);
-  EXPECT_NE(errorOf("").find("eval.yaml: empty configuration"), std::string::npos);
+  EXPECT_NE(errorOf("").find("eval.yaml: empty document (expected an evaluation config map)"), std::string::npos);
   EXPECT_THROW(loadEvaluationConfig(kEvaluationDir / "does_not_exist.yaml"), InvalidInput);
 }
 

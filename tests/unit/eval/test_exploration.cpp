@@ -288,7 +288,7 @@ TEST(ExplorationStudy, ResultsDoNotDependOnJobsAndFullDataAgrees) {
 class ExplorationSection : public ::testing::Test {
  protected:
   ExplorationStudyConfig parse(const std::string& yaml) {
-    const eval_yaml::Reader r("eval.yaml");
+    const io::detail::Reader r("eval.yaml");
     const YAML::Node root = YAML::Load(yaml);
     return parseExplorationSection(r, root["exploration"], "/base");
   }

@@ -114,7 +114,7 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         Mutation{"robot_radius: 0.25", "robot_radius: 0", "robot_radius", "must be > 0 m, got 0"},
         Mutation{"robot_radius: 0.25", "robot_radius: -0.25", "robot_radius", "must be > 0"},
-        Mutation{"robot_radius: 0.25", "robot_radius: .inf", "robot_radius", "expected a finite number"},
+        Mutation{"robot_radius: 0.25", "robot_radius: .inf", "robot_radius", "not a finite number"},
         Mutation{"robot_radius: 0.25", "robot_radius: \"0.25\"", "robot_radius", "expected a number, got the string"},
         Mutation{"robot_radius: 0.25", "robot_radius: big", "robot_radius", "got 'big'"},
         Mutation{"robot_radius: 0.25\n", "", "robot_radius", "missing field"},

@@ -165,7 +165,7 @@ TEST(GatherConfigYaml, ErrorsNameFileFieldAndValue) {
     std::string expected;
   };
   const Case cases[] = {
-      {"", "g.yaml: expected a map of gather fields"},
+      {"", "g.yaml: empty document (expected a map of gather fields)"},
       {"[1, 2", "g.yaml: not valid YAML"},
       {replace(kMinimal, "robot: robots/b21r.yaml\n", ""), "g.yaml: robot: missing field"},
       {kMinimal + "colour: red\n", "g.yaml: colour: unknown field"},

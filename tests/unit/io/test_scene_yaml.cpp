@@ -356,9 +356,9 @@ INSTANTIATE_TEST_SUITE_P(
         Mutation{"object: 100", "object: 0", "samples.object", "must be an integer in [1, 100000], got '0'"},
         Mutation{"object: 100", "object: 100001", "samples.object", "[1, 100000]"},
         Mutation{"object: 100", "object: 2.5", "samples.object", "expected an integer, got '2.5'"},
-        Mutation{"seed: 7", "seed: -1", "samples.seed", "non-negative integer, got '-1'"},
-        Mutation{"seed: 7", "seed: 1.5", "samples.seed", "non-negative integer"},
-        Mutation{"seed: 7", "seed: x", "samples.seed", "non-negative integer"},
+        Mutation{"seed: 7", "seed: -1", "samples.seed", "non-negative 64-bit integer, got '-1'"},
+        Mutation{"seed: 7", "seed: 1.5", "samples.seed", "non-negative 64-bit integer"},
+        Mutation{"seed: 7", "seed: x", "samples.seed", "non-negative 64-bit integer"},
         Mutation{"samples: {", "samples: {objects: 3, ", "samples.objects", "unknown field"},
         // robot
         Mutation{"  pose: [4.5, 3.9, -1.5708]", "  pose: [4.5, 3.9]", "robot.pose", "expected [x, y, yaw]"},
