@@ -206,6 +206,33 @@ Polygon humanPlace(const RobotDescription& robot, Arm arm, const std::string& gr
   return {centre + Vector2(-h, -h), centre + Vector2(h, -h), centre + Vector2(h, h), centre + Vector2(-h, h)};
 }
 
+namespace {
+
+// Fig. 3.18 left from a human-biased order: the pose with the most executed cells.
+ExplorationPosePicture posePicture(const ExplorationDesign& design, const ExplorationOrder& order,
+                                   const std::vector<Polygon>& humanPlaces, const HumanPlaceOptions& human) {
+  std::vector<long> count(design.poses.size(), 0);
+  for (int i : order.executed) ++count[static_cast<std::size_t>(design.cells[static_cast<std::size_t>(i)].pose)];
+  const std::size_t pose = static_cast<std::size_t>(std::max_element(count.begin(), count.end()) - count.begin());
+  ExplorationPosePicture out;
+  out.objDx = design.poses[pose].first;
+  out.objDpsi = design.poses[pose].second;
+  out.humanPlace = humanPlaces[pose];
+  out.lastRing = order.lastRing[pose];
+  out.ring = human.ring;
+  std::vector<bool> executed(design.cells.size(), false);
+  for (int i : order.executed) {
+    executed[static_cast<std::size_t>(i)] = true;
+    if (design.cells[static_cast<std::size_t>(i)].pose == static_cast<int>(pose))
+      out.executed.push_back(design.rows[static_cast<std::size_t>(i)]);
+  }
+  for (int i : design.cellsOfPose[pose])
+    if (!executed[static_cast<std::size_t>(i)]) out.notExecuted.push_back(design.cells[static_cast<std::size_t>(i)].base);
+  return out;
+}
+
+}  // namespace
+
 ExplorationOrder explorationOrder(const ExplorationDesign& design, ExplorationStrategy strategy, std::uint64_t seed,
                                   const std::vector<Polygon>& humanPlaces, const HumanPlaceOptions& human) {
   ExplorationOrder order;
@@ -326,6 +353,7 @@ ExplorationStudyResult runExplorationStudy(const std::vector<Experience>& rows, 
       run.freeRows = static_cast<long>(o.free.size());
       run.executed = static_cast<long>(o.executed.size());
       for (int i : o.executed) run.successes += design.cells[static_cast<std::size_t>(i)].success ? 1 : 0;
+      if (s == ExplorationStrategy::HumanBiased && r == 0) result.humanPicture = posePicture(design, o, result.humanPlaces, config.human);
       if (s == ExplorationStrategy::HumanBiased) {
         std::vector<bool> explored(design.poses.size(), false);
         for (int i : o.executed) explored[static_cast<std::size_t>(design.cells[static_cast<std::size_t>(i)].pose)] = true;

@@ -2,7 +2,9 @@
 // CSV and charts.
 #include "exploration_sections.hpp"
 
+#include "arplace/grid/contour.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/render/experience_png.hpp"
 #include "arplace/render/line_chart.hpp"
 
 #include <algorithm>
@@ -287,15 +289,67 @@ std::string explorationReportMarkdown(const ExplorationStudyConfig& config, cons
         continue;
       }
       const std::string models = " (" + std::to_string(it->models) + "/" + std::to_string(it->repetitions) + ")";
-      md += " " + percent(it->meanGsmAll, 2) + models + " | " + percent(it->meanGsmExecuted) + " |";
+      // Appended piece by piece: one chained std::string sum here made GCC 12 warn (-Wrestrict, a
+      // false positive at -O3).
+      md += " ";
+      md += percent(it->meanGsmAll, 2);
+      md += models;
+      md += " | ";
+      md += percent(it->meanGsmExecuted);
+      md += " |";
     }
     md += "\n";
+  }
+  if (result.humanPicture && !result.humanPicture->executed.empty()) {
+    const ExplorationPosePicture& pic = *result.humanPicture;
+    long successes = 0;
+    for (const Experience& e : pic.executed) successes += e.outcome == Outcome::Success ? 1 : 0;
+    md += "\nThe human-biased run of seed 0 on the pose where it executed the most cells (obj_dx " + fixed(pic.objDx, 2) +
+          " m, obj_dpsi " + fixed(pic.objDpsi * 180.0 / kPi, 0) + " deg; Fig. 3.18 left): " +
+          std::to_string(pic.executed.size()) + " episodes (" + std::to_string(successes) + " successes) up to isobar " +
+          std::to_string(pic.lastRing) + ", " + std::to_string(pic.notExecuted.size()) +
+          " base positions not executed (black points); grey with a dark outline: the stand-in human place; black "
+          "lines: the isobars explored, every " + fixed(100.0 * pic.ring, 0) + " cm.\n\n"
+          "![Human-biased exploration of one pose](exploration_human.png)\n";
   }
   md += "\n![GSM accuracy on the full design](exploration.png)\n\n![GSM accuracy on the executed rows](exploration_executed.png)\n\n";
   md += "Every model: `exploration.csv` (also the per-pose SVM accuracies, the accuracy on the rows the strategy had not "
         "seen, and why learning failed where it did).\n";
   return md;
 }
+
+namespace {
+
+// Fig. 3.18 left: the executed rows of one pose, the human place, the isobars explored and the
+// base positions not executed.
+std::string explorationHumanPng(const ExplorationPosePicture& picture) {
+  render::ExperiencePictureOptions options;
+  options.title = "Human-biased exploration of one pose (Fig. 3.18 left)";
+  options.regions.push_back(picture.humanPlace);
+  options.unexplored = picture.notExecuted;
+  // The isobars explored (1 .. lastRing): level sets of the distance to the human place, on a fine
+  // grid over the pose's cells.
+  double xmin = picture.objDx, xmax = picture.objDx, ymin = 0.0, ymax = 0.0;
+  const auto cover = [&](const Vector2& p) {
+    xmin = std::min(xmin, p.x());
+    xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y());
+    ymax = std::max(ymax, p.y());
+  };
+  for (const Experience& e : picture.executed) cover(Vector2(e.robDx, e.robDy));
+  for (const Vector2& p : picture.notExecuted) cover(p);
+  for (const Vector2& p : picture.humanPlace) cover(p);
+  const GridGeometry g = GridGeometry::covering(xmin - 0.2, ymin - 0.2, xmax + 0.2, ymax + 0.2, 0.005);
+  Grid distance(g, 0.0f);
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix)
+      distance.at(ix, iy) = static_cast<float>(-distanceToPolygon(picture.humanPlace, g.cellCentre(ix, iy)));
+  for (int k = 1; k <= picture.lastRing; ++k)
+    for (const Isoline& line : isolines(distance, static_cast<float>(-k * picture.ring))) options.isolines.push_back(line.points);
+  return render::renderExperiencePng(picture.executed, options);
+}
+
+}  // namespace
 
 ExplorationFiles writeExplorationOutputs(const std::filesystem::path& dir, const ExplorationStudyConfig& config,
                                          const ExplorationStudyResult& result) {
@@ -311,6 +365,8 @@ ExplorationFiles writeExplorationOutputs(const std::filesystem::path& dir, const
   io::writeFileAtomically(files.csv, explorationPointsCsv(result));
   io::writeFileAtomically(files.chart, explorationChartPng(config, result, false));
   io::writeFileAtomically(files.chartExecuted, explorationChartPng(config, result, true));
+  if (result.humanPicture && !result.humanPicture->executed.empty())
+    io::writeFileAtomically(dir / "exploration_human.png", explorationHumanPng(*result.humanPicture));
   io::writeFileAtomically(files.report, explorationReportMarkdown(config, result));
   io::writeFileAtomically(files.summary, explorationSummaryJson(config, result).dump(2) + "\n");
   return files;

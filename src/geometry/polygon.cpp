@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace arplace {
 namespace {
@@ -173,6 +174,19 @@ bool isSimplePolygon(std::span<const Vector2> polygon) {
     }
   }
   return true;
+}
+
+double distanceToPolygon(std::span<const Vector2> polygon, const Vector2& p) {
+  if (polygon.size() >= 3 && containsPoint(polygon, p)) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vector2& a = polygon[i];
+    const Vector2 ab = polygon[(i + 1) % polygon.size()] - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    d = std::min(d, (a + t * ab - p).norm());
+  }
+  return d;
 }
 
 bool containsPoint(std::span<const Vector2> polygon, const Vector2& p) {

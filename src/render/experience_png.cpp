@@ -91,12 +91,16 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
 
   // World extent [m].
   double xmin = objDx, xmax = std::max(objDx, 0.0), ymin = 0.0, ymax = 0.0;
-  for (const Experience& e : rows) {
-    xmin = std::min(xmin, e.robDx);
-    xmax = std::max(xmax, e.robDx);
-    ymin = std::min(ymin, e.robDy);
-    ymax = std::max(ymax, e.robDy);
-  }
+  const auto cover = [&](double x, double y) {
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+  };
+  for (const Experience& e : rows) cover(e.robDx, e.robDy);
+  for (const Vector2& p : options.unexplored) cover(p.x(), p.y());
+  for (const std::vector<Vector2>& region : options.regions)
+    for (const Vector2& p : region) cover(p.x(), p.y());
   const double pad = 0.1;
   xmin -= pad;
   xmax = std::max(xmax + pad, objDx + 0.15);
@@ -123,17 +127,21 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
     ContextPtr pc(cairo_create(probe.get()));
     cairo_select_font_face(pc.get(), "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(pc.get(), 11);
-    for (const auto& [key, entry] : entries) {
-      const std::string line = key + " (" + std::to_string(entry.first) + ")";
+    std::vector<std::string> lines;
+    for (const auto& [key, entry] : entries) lines.push_back(key + " (" + std::to_string(entry.first) + ")");
+    if (!options.unexplored.empty())
+      lines.push_back(options.unexploredLabel + " (" + std::to_string(options.unexplored.size()) + ")");
+    for (const std::string& line : lines) {
       cairo_text_extents_t ext;
       cairo_text_extents(pc.get(), line.c_str(), &ext);
       legendWidth = std::max(legendWidth, ext.x_advance);
     }
   }
+  const std::size_t legendLines = entries.size() + (options.unexplored.empty() ? 0 : 1);
   const double left = 58.0, right = legendWidth + 48.0, top = options.title.empty() ? 14.0 : 34.0, bottom = 44.0;
   const double plotW = (xmax - xmin) * ppm, plotH = (ymax - ymin) * ppm;
   const int width = static_cast<int>(std::ceil(left + plotW + right));
-  const int height = static_cast<int>(std::ceil(top + std::max(plotH, 24.0 * static_cast<double>(entries.size()) + 20.0) + bottom));
+  const int height = static_cast<int>(std::ceil(top + std::max(plotH, 24.0 * static_cast<double>(legendLines) + 20.0) + bottom));
   Canvas canvas(width, height, "the experience picture");
   cairo_t* cr = canvas.cr();
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -151,9 +159,50 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   cairo_set_line_width(cr, 2.0);
   cairo_stroke(cr);
 
+  // Regions, isolines and the base positions not tried, under the markers.
+  for (const std::vector<Vector2>& region : options.regions) {
+    if (region.size() < 3) continue;
+    cairo_new_path(cr);
+    for (const Vector2& p : region) cairo_line_to(cr, px(p.x()), py(p.y()));
+    cairo_close_path(cr);
+    cairo_set_source_rgb(cr, 0.78, 0.78, 0.78);
+    cairo_fill(cr);
+  }
+  cairo_save(cr);
+  cairo_rectangle(cr, px(xmin), py(ymax), px(xmax) - px(xmin), py(ymin) - py(ymax));
+  cairo_clip(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1.0);
+  for (const std::vector<Vector2>& line : options.isolines) {
+    if (line.size() < 2) continue;
+    cairo_new_path(cr);
+    for (const Vector2& p : line) cairo_line_to(cr, px(p.x()), py(p.y()));
+    cairo_close_path(cr);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+  const double dot = std::max(1.2, 0.1 * options.markerSpacing * ppm);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  for (const Vector2& p : options.unexplored) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, px(p.x()), py(p.y()), dot, 0, 2 * kPi);
+  }
+  cairo_fill(cr);
+
   // Markers.
   const double r = std::max(2.0, 0.42 * options.markerSpacing * ppm);
   for (const Experience& e : rows) marker(cr, e, px(e.robDx), py(e.robDy), r);
+
+  // The regions' outlines above the markers.
+  for (const std::vector<Vector2>& region : options.regions) {
+    if (region.size() < 3) continue;
+    cairo_new_path(cr);
+    for (const Vector2& p : region) cairo_line_to(cr, px(p.x()), py(p.y()));
+    cairo_close_path(cr);
+    cairo_set_source_rgb(cr, 0.30, 0.30, 0.30);
+    cairo_set_line_width(cr, 2.0);
+    cairo_stroke(cr);
+  }
 
   // The object (a cup of 4 cm radius) and its handle direction.
   const double ox = px(objDx), oy = py(0.0);
@@ -202,6 +251,12 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
     cairo_set_source_rgb(cr, 0, 0, 0);
     text(cr, lx + 18, ly, key + " (" + std::to_string(entry.first) + ")", 11);
     ly += 20;
+  }
+  if (!options.unexplored.empty()) {
+    cairo_new_path(cr);
+    cairo_arc(cr, lx + 6, ly - 4, 2.0, 0, 2 * kPi);
+    cairo_fill(cr);
+    text(cr, lx + 18, ly, options.unexploredLabel + " (" + std::to_string(options.unexplored.size()) + ")", 11);
   }
 
   return canvas.png();

@@ -54,21 +54,6 @@ std::string keyOf(const EpisodeRequest& r) {
   return keyOf(r.grasp, r.arm, r.objDx, r.objDpsi, r.robDx, r.robDy, r.robDpsi, r.seed);
 }
 
-double distanceToSegment(const Vector2& p, const Vector2& a, const Vector2& b) {
-  const Vector2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
-double distanceToRegion(const Polygon& region, const Vector2& p) {
-  if (region.size() >= 3 && containsPoint(region, p)) return 0.0;
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < region.size(); ++i)
-    d = std::min(d, distanceToSegment(p, region[i], region[(i + 1) % region.size()]));
-  return d;
-}
-
 void checkOptions(const GatherOptions& options) {
   ARPLACE_REQUIRE(options.jobs >= 1, "at least one job");
   ARPLACE_REQUIRE(options.batchSize >= 1, "batch size >= 1");
@@ -376,7 +361,7 @@ int ringIndex(const HumanBiasedStrategy& strategy, const ObjectPose& pose, const
   ARPLACE_REQUIRE(strategy.ring > 0.0 && std::isfinite(strategy.ring), "ring width > 0");
   ARPLACE_REQUIRE(!strategy.region.empty(), "a region of human manipulation places");
   const Vector2 p = strategy.followObject ? Vector2(base - Vector2(pose.dx, 0.0)) : base;
-  const double d = distanceToRegion(strategy.region, p);
+  const double d = distanceToPolygon(strategy.region, p);
   if (d <= 0.0) return 0;
   return std::max(1, static_cast<int>(std::ceil(d / strategy.ring - 1e-9)));
 }

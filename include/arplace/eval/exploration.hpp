@@ -169,6 +169,17 @@ struct ExplorationRun {
   std::vector<long> ringSuccesses, ringFailures;
 };
 
+/// Fig. 3.18 left: one object pose of the human-biased run of the first repetition, the pose
+/// where that run executed the most cells (the first such pose in design order on ties).
+struct ExplorationPosePicture {
+  double objDx = 0.0, objDpsi = 0.0;  ///< the pose
+  Polygon humanPlace;                 ///< its stand-in human place (RFS [m])
+  std::vector<Experience> executed;   ///< the rows the run executed, in execution order
+  std::vector<Vector2> notExecuted;   ///< the base positions of the pose's other rows (RFS [m])
+  int lastRing = -1;                  ///< the last isobar the run explored there
+  double ring = 0.05;                 ///< isobar width [m]
+};
+
 struct ExplorationStudyResult {
   long rows = 0, tableDistance = 0, capabilityMap = 0, executed = 0, successes = 0;
   int poses = 0;
@@ -176,6 +187,7 @@ struct ExplorationStudyResult {
   /// rows and over executed rows.
   double baselineAll = 0.0, baselineExecuted = 0.0;
   std::vector<Polygon> humanPlaces;  ///< per pose (empty without the human-biased strategy)
+  std::optional<ExplorationPosePicture> humanPicture;  ///< with the human-biased strategy
   std::vector<ExplorationRun> runs;       ///< strategy-major, then repetition
   std::vector<ExplorationPoint> points;   ///< strategy-major, then repetition, then episodes
   double wallS = 0.0;

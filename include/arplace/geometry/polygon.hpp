@@ -33,6 +33,11 @@ bool isClearlyStarShaped(std::span<const Vector2> polygon);
 /// Even-odd point-in-polygon test. Points exactly on an edge may go either way.
 bool containsPoint(std::span<const Vector2> polygon, const Vector2& p);
 
+/// Distance [m] from `p` to the region enclosed by `polygon`: 0 inside it (containsPoint, for at
+/// least 3 vertices), else the distance to the nearest edge (closing edge included); +inf for an
+/// empty polygon.
+double distanceToPolygon(std::span<const Vector2> polygon, const Vector2& p);
+
 /// Regular polygon with `sides` vertices on a circle of `radius`, counter-clockwise, the first
 /// vertex at angle `-pi/2 - pi/sides` so that edge 0 is at the bottom and parallel to x.
 /// @throws PreconditionError for sides < 3 or radius <= 0

@@ -25,6 +25,12 @@ struct ExperiencePictureOptions {
   int pixelsPerMetre = 220;   ///< [px/m]
   double markerSpacing = 0.05;  ///< base-position spacing the markers are sized for [m]
   double tableDepth = 0.8;    ///< table drawn from dx = 0 to this [m]
+  // Extra layers, in the same relative feature space [m] (Fig. 3.18 left: the human manipulation
+  // places, the isobars around them, the base positions the robot did not try):
+  std::vector<std::vector<Vector2>> regions;   ///< filled light grey under the markers, outlined above
+  std::vector<std::vector<Vector2>> isolines;  ///< thin black closed outlines, clipped to the plot
+  std::vector<Vector2> unexplored;             ///< small black points, inside the extent
+  std::string unexploredLabel = "not executed";  ///< their legend entry (shown when there are any)
 };
 
 /// PNG bytes of one object pose's rows (all rows must share obj_dx and obj_dpsi). Axes: dx_rob to

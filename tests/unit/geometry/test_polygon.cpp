@@ -387,4 +387,16 @@ TEST(IsClearlyStarShaped, AlmostEveryRandomConvexPolygonTakesTheFastPath) {
 }
 
 }  // namespace
+TEST(DistanceToPolygon, ZeroInsideEdgeAndCornerDistancesOutside) {
+  const Polygon square = centredRectangle(0.2, 0.2);  // [-0.1, 0.1]^2
+  EXPECT_EQ(distanceToPolygon(square, Vector2(0.0, 0.05)), 0.0);
+  EXPECT_NEAR(distanceToPolygon(square, Vector2(0.25, 0.0)), 0.15, 1e-12);   // beside an edge
+  EXPECT_NEAR(distanceToPolygon(square, Vector2(0.0, -0.4)), 0.3, 1e-12);    // the closing edge side
+  EXPECT_NEAR(distanceToPolygon(square, Vector2(0.4, 0.5)), std::hypot(0.3, 0.4), 1e-12);  // a corner
+  EXPECT_TRUE(std::isinf(distanceToPolygon(Polygon{}, Vector2(0.0, 0.0))));
+  // Two vertices: the distance to the segment.
+  const Polygon segment{Vector2(0.0, 0.0), Vector2(1.0, 0.0)};
+  EXPECT_NEAR(distanceToPolygon(segment, Vector2(0.5, 0.2)), 0.2, 1e-12);
+}
+
 }  // namespace arplace

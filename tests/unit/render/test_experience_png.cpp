@@ -86,6 +86,33 @@ TEST_F(ExperiencePng, MarkersAppearInTheirColours) {
   EXPECT_EQ(countColour(render::readPng(dir_ / "q.png"), render::experienceColour(row(0, 0, 0, 0, Outcome::Failure, "slipped"))), 0);
 }
 
+TEST_F(ExperiencePng, RegionsIsolinesAndUnexploredPointsAreDrawnAndWidenTheExtent) {
+  // Fig. 3.18 left: a grey region away from the markers, an isoline, and black points far out.
+  const std::vector<Experience> rows{row(0.2, -2.0, -0.5, 0.1, Outcome::Success)};
+  const std::string plain = render::renderExperiencePng(rows);
+  render::ExperiencePictureOptions options;
+  options.regions.push_back({Vector2(-0.9, -0.2), Vector2(-0.7, -0.2), Vector2(-0.7, 0.0), Vector2(-0.9, 0.0)});
+  options.isolines.push_back({Vector2(-1.0, -0.3), Vector2(-0.6, -0.3), Vector2(-0.6, 0.1), Vector2(-1.0, 0.1)});
+  options.unexplored = {Vector2(-1.2, 0.6), Vector2(-1.1, 0.6)};
+  fs::create_directories(dir_);
+  io::writeFileAtomically(dir_ / "plain.png", plain);
+  io::writeFileAtomically(dir_ / "layers.png", render::renderExperiencePng(rows, options));
+  const render::RgbImage a = render::readPng(dir_ / "plain.png");
+  const render::RgbImage b = render::readPng(dir_ / "layers.png");
+  // The extent grows to the region and the points (x from -1.2, y up to 0.6 plus the margin).
+  EXPECT_GT(b.width, a.width + 0.5 * 220);
+  EXPECT_GT(b.height, a.height + 0.3 * 220);
+  // Most of the 0.2 m x 0.2 m square at 220 px/m (44 px side) is grey; the plain picture has only
+  // anti-aliased pixels of that shade.
+  const render::Colour regionGrey{0.78, 0.78, 0.78};
+  EXPECT_GT(countColour(b, regionGrey), countColour(a, regionGrey) + 30 * 30);
+  // Without unexplored points there is no legend entry for them, so no "not executed" text: the
+  // legend is narrower.
+  options.unexplored.clear();
+  io::writeFileAtomically(dir_ / "nopoints.png", render::renderExperiencePng(rows, options));
+  EXPECT_LT(render::readPng(dir_ / "nopoints.png").width, b.width);
+}
+
 TEST_F(ExperiencePng, RejectsEmptyAndMixedPoses) {
   EXPECT_THROW(render::renderExperiencePng({}), PreconditionError);
   EXPECT_THROW(render::renderExperiencePng({row(0.1, 0, -0.5, 0, Outcome::Success), row(0.2, 0, -0.5, 0, Outcome::Success)}),
