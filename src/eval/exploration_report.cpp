@@ -365,8 +365,10 @@ ExplorationFiles writeExplorationOutputs(const std::filesystem::path& dir, const
   io::writeFileAtomically(files.csv, explorationPointsCsv(result));
   io::writeFileAtomically(files.chart, explorationChartPng(config, result, false));
   io::writeFileAtomically(files.chartExecuted, explorationChartPng(config, result, true));
-  if (result.humanPicture && !result.humanPicture->executed.empty())
-    io::writeFileAtomically(dir / "exploration_human.png", explorationHumanPng(*result.humanPicture));
+  if (result.humanPicture && !result.humanPicture->executed.empty()) {
+    files.humanPicture = dir / "exploration_human.png";
+    io::writeFileAtomically(files.humanPicture, explorationHumanPng(*result.humanPicture));
+  }
   io::writeFileAtomically(files.report, explorationReportMarkdown(config, result));
   io::writeFileAtomically(files.summary, explorationSummaryJson(config, result).dump(2) + "\n");
   return files;

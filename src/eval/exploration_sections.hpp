@@ -60,10 +60,12 @@ std::string explorationChartPng(const ExplorationStudyConfig& config, const Expl
 /// Files written by writeExplorationOutputs.
 struct ExplorationFiles {
   std::filesystem::path csv, chart, chartExecuted, report, summary;
+  std::filesystem::path humanPicture;  ///< exploration_human.png (Fig. 3.18 left); empty when not written
 };
 
-/// Writes exploration.csv, exploration.png, exploration_executed.png, exploration.md (the report
-/// section alone) and exploration.json (the summary fragment) into `dir` (created if needed), each
+/// Writes exploration.csv, exploration.png, exploration_executed.png, exploration_human.png (with
+/// the human-biased strategy, when its run executed a cell), exploration.md (the report section
+/// alone) and exploration.json (the summary fragment) into `dir` (created if needed), each
 /// atomically. @throws arplace::Error naming a path that cannot be written
 ExplorationFiles writeExplorationOutputs(const std::filesystem::path& dir, const ExplorationStudyConfig& config,
                                          const ExplorationStudyResult& result);

@@ -670,6 +670,7 @@ EvaluationFiles writeEvaluationOutputs(const std::filesystem::path& dir, const E
     const ExplorationFiles e = writeExplorationOutputs(dir, *setup.config.exploration, *results.exploration);
     files.pictures.push_back(e.chart);
     files.pictures.push_back(e.chartExecuted);
+    if (!e.humanPicture.empty()) files.pictures.push_back(e.humanPicture);
     if (!md.empty()) md += "\n";
     md += explorationReportMarkdown(*setup.config.exploration, *results.exploration);
   }

@@ -183,6 +183,47 @@ TEST(ExplorationOrder, HumanBiasedStopsAfterTheFirstIsobarWithoutSuccess) {
   EXPECT_EQ(explorationOrder(d, ExplorationStrategy::HumanBiased, 3, {square}, human).executed, os.executed);
 }
 
+TEST(ExplorationStudy, HumanPictureIsThePoseWithTheMostExecutedCellsOfTheFirstHumanRun) {
+  // Fig. 3.18 left: one pose of the first human-biased run, its executed rows and the rest.
+  const RobotDescription robot = io::loadRobot(kSource / "robots/b21r.yaml");
+  const auto rows = analyticDesign({0.1, 0.3}, {-1.5});
+  ExplorationStudyConfig c;
+  c.seed = 5;
+  c.repetitions = 2;
+  c.episodes = {20};
+  c.strategies = {ExplorationStrategy::Grid, ExplorationStrategy::HumanBiased};
+  const ExplorationStudyResult r = runExplorationStudy(rows, robot, c);
+  ASSERT_TRUE(r.humanPicture.has_value());
+  const ExplorationPosePicture& pic = *r.humanPicture;
+  ASSERT_FALSE(pic.executed.empty());
+  // Every row of the pose is either executed or not, once.
+  const long poseRows = std::count_if(rows.begin(), rows.end(), [&](const Experience& e) {
+    return e.objDx == pic.objDx && e.objDpsi == pic.objDpsi;
+  });
+  EXPECT_EQ(static_cast<long>(pic.executed.size() + pic.notExecuted.size()), poseRows);
+  // Executed rows are executed cells of the pose (never a prefilter label), inside the isobars explored.
+  HumanBiasedStrategy rings;
+  rings.region = pic.humanPlace;
+  rings.ring = pic.ring;
+  EXPECT_EQ(pic.ring, c.human.ring);
+  ASSERT_GE(pic.lastRing, 1);
+  for (const Experience& e : pic.executed) {
+    EXPECT_EQ(e.objDx, pic.objDx);
+    EXPECT_NE(e.outcome, Outcome::Unreachable);
+    EXPECT_LE(ringIndex(rings, ObjectPose{e.objDx, e.objDpsi}, Vector2(e.robDx, e.robDy)), pic.lastRing);
+  }
+  // It is the first repetition's run, and its pose has the most executed cells of that run: the
+  // other pose got at most as many of the run's episodes.
+  const ExplorationRun* run = nullptr;
+  for (const ExplorationRun& x : r.runs)
+    if (x.strategy == ExplorationStrategy::HumanBiased && x.repetition == 0) run = &x;
+  ASSERT_NE(run, nullptr);
+  EXPECT_GE(2 * static_cast<long>(pic.executed.size()), run->executed);
+  // Without the human-biased strategy there is no picture.
+  c.strategies = {ExplorationStrategy::Grid};
+  EXPECT_FALSE(runExplorationStudy(rows, robot, c).humanPicture.has_value());
+}
+
 TEST(HumanPlace, SquareFromTheArmGeometryAtTheTable) {
   const RobotDescription robot = io::loadRobot(kSource / "robots/b21r.yaml");
   HumanPlaceOptions h;
