@@ -3,6 +3,7 @@
 #include "arplace/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/gzip.hpp"
+#include "quote.hpp"
 
 #include <sqlite3.h>
 
@@ -20,16 +21,7 @@ namespace {
 
 constexpr std::size_t kColumns = std::size(kExperienceColumns);
 
-std::string quoteValue(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
-  }
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
+using detail::quoteForMessage;
 
 std::string formatDouble(double v) {
   char buf[64];
@@ -57,7 +49,7 @@ std::string column(std::string_view field, const char* name) {
 void checkExperience(const Experience& row, std::string_view source, std::string_view field) {
   if (!isName(row.grasp))
     throw InvalidInput(source, column(field, "grasp"),
-                       "must be a non-empty name of letters, digits, '_', '-', '.', got " + quoteValue(row.grasp));
+                       "must be a non-empty name of letters, digits, '_', '-', '.', got " + quoteForMessage(row.grasp));
   const std::pair<const char*, double> numbers[] = {{"obj_dx", row.objDx},   {"obj_dpsi", row.objDpsi},
                                                     {"rob_dx", row.robDx},   {"rob_dy", row.robDy},
                                                     {"rob_dpsi", row.robDpsi}, {"duration_s", row.durationS}};
@@ -71,11 +63,11 @@ void checkExperience(const Experience& row, std::string_view source, std::string
     throw InvalidInput(source, column(field, "duration_s"), "must be >= 0 s, got " + formatDouble(row.durationS));
   if (row.outcome == Outcome::Success) {
     if (!row.reason.empty())
-      throw InvalidInput(source, column(field, "reason"), "must be empty for a success, got " + quoteValue(row.reason));
+      throw InvalidInput(source, column(field, "reason"), "must be empty for a success, got " + quoteForMessage(row.reason));
   } else if (!isName(row.reason)) {
     throw InvalidInput(source, column(field, "reason"),
                        "a " + std::string(toString(row.outcome)) +
-                           " needs a reason (a name of letters, digits, '_', '-', '.'), got " + quoteValue(row.reason));
+                           " needs a reason (a name of letters, digits, '_', '-', '.'), got " + quoteForMessage(row.reason));
   }
 }
 
@@ -244,7 +236,7 @@ std::vector<Experience> ExperienceStore::read(const std::string& grasp, std::opt
     e.grasp = text(0);
     const std::string armName = text(1);
     const std::optional<Arm> a = armFromString(armName);
-    if (!a) throw InvalidInput(impl_->path.string(), field + ".arm", "unknown arm " + quoteValue(armName));
+    if (!a) throw InvalidInput(impl_->path.string(), field + ".arm", "unknown arm " + quoteForMessage(armName));
     e.arm = *a;
     e.objDx = sqlite3_column_double(stmt, 2);
     e.objDpsi = sqlite3_column_double(stmt, 3);
@@ -253,7 +245,7 @@ std::vector<Experience> ExperienceStore::read(const std::string& grasp, std::opt
     e.robDpsi = sqlite3_column_double(stmt, 6);
     const std::string outcome = text(7);
     const std::optional<Outcome> o = outcomeFromString(outcome);
-    if (!o) throw InvalidInput(impl_->path.string(), field + ".outcome", "unknown outcome " + quoteValue(outcome));
+    if (!o) throw InvalidInput(impl_->path.string(), field + ".outcome", "unknown outcome " + quoteForMessage(outcome));
     e.outcome = *o;
     e.reason = text(8);
     e.simSeed = static_cast<std::uint64_t>(sqlite3_column_int64(stmt, 9));
@@ -299,8 +291,8 @@ class CsvLine {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || res.ptr != s.data() + s.size() || (res.ec != std::errc() && res.ec != std::errc::result_out_of_range))
-      fail(col, "expected a number, got " + quoteValue(t));
-    if (res.ec == std::errc::result_out_of_range || !std::isfinite(v)) fail(col, "not a finite number: " + quoteValue(t));
+      fail(col, "expected a number, got " + quoteForMessage(t));
+    if (res.ec == std::errc::result_out_of_range || !std::isfinite(v)) fail(col, "not a finite number: " + quoteForMessage(t));
     return v;
   }
 
@@ -308,7 +300,7 @@ class CsvLine {
     std::uint64_t v = 0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
     if (t.empty() || res.ptr != t.data() + t.size() || res.ec != std::errc())
-      fail(col, "expected an unsigned 64-bit integer, got " + quoteValue(t));
+      fail(col, "expected an unsigned 64-bit integer, got " + quoteForMessage(t));
     return v;
   }
 
@@ -363,7 +355,7 @@ std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_vi
         std::string expected;
         for (const char* c : kExperienceColumns) expected += (expected.empty() ? "" : ",") + std::string(c);
         throw InvalidInput(source, "line " + std::to_string(lineNo),
-                           "expected the header '" + expected + "', got " + quoteValue(trim(raw)));
+                           "expected the header '" + expected + "', got " + quoteForMessage(trim(raw)));
       }
       headerSeen = true;
       continue;
@@ -374,7 +366,7 @@ std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_vi
     Experience e;
     e.grasp = std::string(fields[0]);
     const std::optional<Arm> arm = armFromString(fields[1]);
-    if (!arm) line.fail(1, "unknown arm " + quoteValue(fields[1]) + " (expected right or left)");
+    if (!arm) line.fail(1, "unknown arm " + quoteForMessage(fields[1]) + " (expected right or left)");
     e.arm = *arm;
     e.objDx = line.number(fields[2], 2);
     e.objDpsi = line.number(fields[3], 3);
@@ -382,7 +374,7 @@ std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_vi
     e.robDy = line.number(fields[5], 5);
     e.robDpsi = line.number(fields[6], 6);
     const std::optional<Outcome> outcome = outcomeFromString(fields[7]);
-    if (!outcome) line.fail(7, "unknown outcome " + quoteValue(fields[7]) + " (expected success, failure or unreachable)");
+    if (!outcome) line.fail(7, "unknown outcome " + quoteForMessage(fields[7]) + " (expected success, failure or unreachable)");
     e.outcome = *outcome;
     e.reason = std::string(fields[8]);
     e.simSeed = line.seed(fields[9], 9);
@@ -423,7 +415,10 @@ bool isExperienceCsvPath(const std::filesystem::path& path) {
 
 std::string formatExperienceCsv(const std::vector<Experience>& rows) {
   std::string out;
-  for (std::size_t i = 0; i < kColumns; ++i) out += (i > 0 ? "," : "") + std::string(kExperienceColumns[i]);
+  for (std::size_t i = 0; i < kColumns; ++i) {
+    if (i > 0) out += ',';
+    out += kExperienceColumns[i];
+  }
   out += '\n';
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Experience& e = rows[i];

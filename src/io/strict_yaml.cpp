@@ -76,17 +76,6 @@ NumberParse parseDouble(std::string_view text, double& out) {
   return NumberParse::Ok;
 }
 
-std::string quoteForMessage(const std::string& s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < s.size() && i < kMax; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    out += (c < 0x20 || c == 0x7f) ? '?' : s[i];
-  }
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
-
 std::string describe(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Null: return "null";

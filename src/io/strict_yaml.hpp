@@ -9,6 +9,7 @@
 #include "arplace/error.hpp"
 #include "arplace/geometry/pose.hpp"
 #include "arplace/types.hpp"
+#include "quote.hpp"
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
@@ -32,10 +33,6 @@ enum class NumberParse { Ok, NotANumber, OutOfRange };
 /// Parses a YAML 1.2 core-schema number: decimal with optional sign and exponent, or .inf / .nan
 /// (also .Inf, .INF, .NaN, .NAN). OutOfRange for a decimal beyond a double (1e999).
 NumberParse parseDouble(std::string_view text, double& out);
-
-/// `s` in single quotes for a message: at most 40 characters ("..." after), control characters
-/// as '?'.
-std::string quoteForMessage(const std::string& s);
 
 /// A node for a message: null, a quoted scalar, "a sequence of N entries", "a map".
 std::string describe(const YAML::Node& n);
