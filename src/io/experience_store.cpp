@@ -353,7 +353,10 @@ std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_vi
       for (std::size_t i = 0; ok && i < kColumns; ++i) ok = fields[i] == kExperienceColumns[i];
       if (!ok) {
         std::string expected;
-        for (const char* c : kExperienceColumns) expected += (expected.empty() ? "" : ",") + std::string(c);
+        for (const char* c : kExperienceColumns) {
+          if (!expected.empty()) expected += ',';
+          expected += c;
+        }
         throw InvalidInput(source, "line " + std::to_string(lineNo),
                            "expected the header '" + expected + "', got " + quoteForMessage(trim(raw)));
       }
