@@ -159,12 +159,17 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   cairo_set_line_width(cr, 2.0);
   cairo_stroke(cr);
 
+  // A closed outline through `points` [m] as the current path.
+  const auto outline = [&](const std::vector<Vector2>& points) {
+    cairo_new_path(cr);
+    for (const Vector2& p : points) cairo_line_to(cr, px(p.x()), py(p.y()));
+    cairo_close_path(cr);
+  };
+
   // Regions, isolines and the base positions not tried, under the markers.
   for (const std::vector<Vector2>& region : options.regions) {
     if (region.size() < 3) continue;
-    cairo_new_path(cr);
-    for (const Vector2& p : region) cairo_line_to(cr, px(p.x()), py(p.y()));
-    cairo_close_path(cr);
+    outline(region);
     cairo_set_source_rgb(cr, 0.78, 0.78, 0.78);
     cairo_fill(cr);
   }
@@ -175,9 +180,7 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   cairo_set_line_width(cr, 1.0);
   for (const std::vector<Vector2>& line : options.isolines) {
     if (line.size() < 2) continue;
-    cairo_new_path(cr);
-    for (const Vector2& p : line) cairo_line_to(cr, px(p.x()), py(p.y()));
-    cairo_close_path(cr);
+    outline(line);
     cairo_stroke(cr);
   }
   cairo_restore(cr);
@@ -196,9 +199,7 @@ std::string renderExperiencePng(const std::vector<Experience>& rows, const Exper
   // The regions' outlines above the markers.
   for (const std::vector<Vector2>& region : options.regions) {
     if (region.size() < 3) continue;
-    cairo_new_path(cr);
-    for (const Vector2& p : region) cairo_line_to(cr, px(p.x()), py(p.y()));
-    cairo_close_path(cr);
+    outline(region);
     cairo_set_source_rgb(cr, 0.30, 0.30, 0.30);
     cairo_set_line_width(cr, 2.0);
     cairo_stroke(cr);
