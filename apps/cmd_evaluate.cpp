@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -43,6 +44,17 @@ std::string pValueText(double p) {
   char buf[32];
   std::snprintf(buf, sizeof buf, p < 1e-3 ? "%.2e" : "%.4f", p);
   return buf;
+}
+
+// A study's progress on stderr: "evaluate <study>: done/total <units>", rewritten in place on a
+// terminal; elsewhere one line every `every` units and at the end.
+std::function<void(long, long)> progressLine(bool tty, std::string study, std::string units, long every) {
+  return [tty, study = std::move(study), units = std::move(units), every](long done, long total) {
+    if (!tty && done != total && done % every != 0) return;
+    std::fprintf(stderr, "%sevaluate %s: %ld/%ld %s%s", tty ? "\r" : "", study.c_str(), done, total, units.c_str(),
+                 tty ? "   " : "\n");
+    std::fflush(stderr);
+  };
 }
 
 int runEvaluate(const EvaluateArgs& args) {
@@ -113,10 +125,7 @@ int runEvaluate(const EvaluateArgs& args) {
     UtilityRunOptions options;
     options.jobs = args.jobs;
     if (!args.quiet) {
-      options.progress = [tty](long done, long total) {
-        std::fprintf(stderr, "%sevaluate utility: %ld/%ld object poses%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
-        std::fflush(stderr);
-      };
+      options.progress = progressLine(tty, "utility", "object poses", 1);
     }
     all.utility = runUtilityStudy(*setup.utilityScene, setup.catalog, *setup.config.utility, setup.runnerFactory, options);
     if (!args.quiet && tty) std::fputc('\n', stderr);
@@ -125,11 +134,7 @@ int runEvaluate(const EvaluateArgs& args) {
     TwoObjectsRunOptions options;
     options.jobs = args.jobs;
     if (!args.quiet) {
-      options.progress = [tty](long done, long total) {
-        if (!tty && done != total && done % 50 != 0) return;
-        std::fprintf(stderr, "%sevaluate two_objects: %ld/%ld units%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
-        std::fflush(stderr);
-      };
+      options.progress = progressLine(tty, "two_objects", "units", 50);
     }
     all.twoObjects = runTwoObjectsStudy(*setup.twoObjectsScene, setup.catalog, *setup.config.twoObjects, setup.runnerFactory, options);
     if (!args.quiet && tty) std::fputc('\n', stderr);
@@ -140,11 +145,7 @@ int runEvaluate(const EvaluateArgs& args) {
     ExplorationRunOptions options;
     options.jobs = args.jobs;
     if (!args.quiet) {
-      options.progress = [tty](long done, long total) {
-        if (!tty && done != total && done % 10 != 0) return;
-        std::fprintf(stderr, "%sevaluate exploration: %ld/%ld models%s", tty ? "\r" : "", done, total, tty ? "   " : "\n");
-        std::fflush(stderr);
-      };
+      options.progress = progressLine(tty, "exploration", "models", 10);
     }
     all.exploration = runExplorationStudy(rows, setup.robot, e, options);
     if (!args.quiet && tty) std::fputc('\n', stderr);
