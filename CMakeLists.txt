@@ -44,14 +44,15 @@ endforeach()
 set_property(GLOBAL APPEND PROPERTY ARPLACE_COMPONENT_core_TARGETS arplace)
 
 # Adapters. io: the files (YAML scenes, catalogs, robot files; JSON models, grids and results; the
-# SQLite/CSV experience store). Its strict YAML reader is public (sim and eval parse their configs
+# SQLite/CSV experience store; map_server maps, their PNG images through libpng). Its strict YAML reader is public (sim and eval parse their configs
 # with it), so yaml-cpp is part of its interface.
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 arplace_add_module(io)
-target_link_libraries(arplace_io PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ZLIB::ZLIB)
+target_link_libraries(arplace_io PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ZLIB::ZLIB PNG::PNG)
 
 # render: pictures (Cairo PNG).
 find_package(PkgConfig REQUIRED)

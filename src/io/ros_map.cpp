@@ -142,7 +142,7 @@ GreyImage parsePgm(std::string_view bytes, std::string_view source) {
     for (std::int64_t i = 0; i < count; ++i) {
       const long v = in.number("samples", 65535);
       if (v > image.maxval) tooLarge(v, i);
-      image.samples.push_back(static_cast<std::uint16_t>(v));
+      image.samples.push_back(static_cast<std::uint32_t>(v));
     }
     return image;
   }
@@ -162,32 +162,42 @@ GreyImage parsePgm(std::string_view bytes, std::string_view source) {
     const std::size_t k = static_cast<std::size_t>(i) * bytesPerSample;
     const long v = bytesPerSample == 2 ? (long{raster[k]} << 8) | raster[k + 1] : long{raster[k]};
     if (v > image.maxval) tooLarge(v, i);
-    image.samples[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(v);
+    image.samples[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(v);
   }
   return image;
 }
 
 OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml) {
-  ARPLACE_REQUIRE(image.width > 0 && image.height > 0 && image.maxval > 0 &&
-                      image.samples.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height),
-                  "image must hold width x height samples");
+  const std::size_t count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  ARPLACE_REQUIRE(image.width > 0 && image.height > 0 && image.maxval > 0 && (image.channels == 1 || image.channels == 3) &&
+                      image.samples.size() == count && (image.alpha.empty() || image.alpha.size() == count),
+                  "image must hold width x height samples of 1 or 3 channels");
   OccupancyMap map;
   map.width = image.width;
   map.height = image.height;
   map.resolution = yaml.resolution;
   map.origin = yaml.origin;
-  map.cells.resize(image.samples.size());
+  map.cells.resize(count);
+  const bool hasAlpha = !image.alpha.empty();
   const double span = yaml.occupiedThresh - yaml.freeThresh;
+  const double colourFull = static_cast<double>(image.channels) * image.maxval;
   for (int row = 0; row < image.height; ++row) {
     const std::size_t from = static_cast<std::size_t>(row) * static_cast<std::size_t>(image.width);
     const std::size_t to = static_cast<std::size_t>(image.height - 1 - row) * static_cast<std::size_t>(image.width);
     for (int col = 0; col < image.width; ++col) {
-      const double shade = static_cast<double>(image.samples[from + col]) / image.maxval;
+      const std::size_t i = from + static_cast<std::size_t>(col);
+      const double sum = static_cast<double>(image.samples[i]);
       std::int8_t value = OccupancyMap::kUnknownCell;
       if (yaml.mode == RosMapMode::Raw) {
-        const double grey = std::round(255.0 * shade);
+        const double grey = std::round(255.0 * sum / colourFull);
         if (grey <= 100.0) value = static_cast<std::int8_t>(grey);
-      } else {
+      } else if (!(yaml.mode == RosMapMode::Scale && hasAlpha && image.alpha[i] < image.maxval)) {
+        // trinary: the opacity is a fourth channel of the mean beside R, G and B (a grey pixel
+        // counts as three equal channels)
+        const double colour = sum / colourFull;
+        const double shade = hasAlpha && yaml.mode == RosMapMode::Trinary
+                                 ? (3.0 * colour + static_cast<double>(image.alpha[i]) / image.maxval) / 4.0
+                                 : colour;
         const double occ = yaml.negate ? shade : 1.0 - shade;
         if (occ > yaml.occupiedThresh) {
           value = 100;
@@ -197,7 +207,7 @@ OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml) 
           value = static_cast<std::int8_t>(std::rint(100.0 * (occ - yaml.freeThresh) / span));
         }
       }
-      map.cells[to + col] = value;
+      map.cells[to + static_cast<std::size_t>(col)] = value;
     }
   }
   return map;
@@ -206,11 +216,7 @@ OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml) 
 OccupancyMap loadRosMap(const std::filesystem::path& path) {
   const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   const RosMapYaml yaml = parseRosMapYaml(readFile(path), path.string(), dir);
-  const std::string ext = yaml.image.extension().string();
-  if (ext != ".pgm" && ext != ".PGM")
-    throw InvalidInput(path.string(), "image",
-                       "'" + yaml.image.filename().string() + "': only PGM images (P2, P5) are read so far");
-  return occupancyFromImage(parsePgm(readFile(yaml.image), yaml.image.string()), yaml);
+  return occupancyFromImage(parseMapImage(readFile(yaml.image), yaml.image.string()), yaml);
 }
 
 }  // namespace arplace::io

@@ -1,7 +1,7 @@
 #pragma once
 /// @file ros_map.hpp
-/// ROS map_server maps (docs/maps.md, docs/design.md §10): the YAML file and its PGM image, read
-/// by the rules ROS 1 map_server and Nav2's nav2_map_server share.
+/// ROS map_server maps (docs/maps.md, docs/design.md §10): the YAML file and its PGM or PNG
+/// image, read by the rules ROS 1 map_server and Nav2's nav2_map_server share.
 
 #include "arplace/geometry/pose.hpp"
 #include "arplace/grid/occupancy_map.hpp"
@@ -43,12 +43,16 @@ inline constexpr int kMaxRosMapSide = 65536;
 ///         <= 0, a threshold outside [0, 1] or free_thresh >= occupied_thresh
 RosMapYaml parseRosMapYaml(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir);
 
-/// A grey image, row 0 at the top as stored; samples 0 (black) .. maxval (white).
+/// The pixels of a map image as map_server sees them, row 0 at the top as stored. A pixel's grey
+/// value is the mean of its colour channels: `samples` holds their sum (exact), so shade =
+/// sample / (channels * maxval).
 struct GreyImage {
   int width = 0;
   int height = 0;
-  int maxval = 255;                    ///< 1..65535
-  std::vector<std::uint16_t> samples;  ///< width * height, row-major from the top row
+  int maxval = 255;                    ///< of one channel, 1..65535
+  int channels = 1;                    ///< colour channels summed into a sample: 1 (grey) or 3 (RGB)
+  std::vector<std::uint32_t> samples;  ///< width * height sums, row-major from the top row
+  std::vector<std::uint16_t> alpha;    ///< empty, or width * height opacities 0 .. maxval (opaque)
 };
 
 /// Reads a PGM image, plain (P2) or raw (P5), 8 or 16 bits per sample (16-bit raw samples are big
@@ -57,14 +61,29 @@ struct GreyImage {
 ///         maxval or a truncated raster
 GreyImage parsePgm(std::string_view bytes, std::string_view source);
 
-/// map_server's classification of an image: shade = sample / maxval, occ = 1 - shade (negate:
-/// shade); trinary: occ > occupied_thresh occupied, occ < free_thresh free, else unknown; scale:
-/// the same, and between the thresholds rint(100 (occ - free) / (occupied - free)); raw: round(255
-/// shade) when 0..100, else unknown (negate does not apply, as in Nav2). Rows are flipped so that
-/// row 0 of the map is the image's bottom row.
+/// Reads a PNG image with libpng: grey, grey + alpha, RGB, RGBA or palette, 1 to 16 bits,
+/// interlaced or not. Palettes are resolved to their colours, grey below 8 bits is scaled to
+/// 0..255, a tRNS chunk becomes an alpha channel; 16-bit samples keep their 16 bits (maxval
+/// 65535). No gamma or colour-space correction is applied (map_server applies none). The size is
+/// checked against kMaxRosMapSide and kMaxRosMapCells before the raster is decoded.
+/// @throws InvalidInput naming `source` for a file that is not a PNG, a corrupt or truncated one
+///         (libpng's message) or one above the limits
+GreyImage parsePng(std::string_view bytes, std::string_view source);
+
+/// parsePgm or parsePng by the file's first bytes ("P2"/"P5", or the PNG signature), whatever
+/// its name. @throws InvalidInput naming `source` for any other format
+GreyImage parseMapImage(std::string_view bytes, std::string_view source);
+
+/// map_server's classification of an image: shade = sample / (channels maxval), occ = 1 - shade
+/// (negate: shade); trinary: occ > occupied_thresh occupied, occ < free_thresh free, else
+/// unknown; scale: the same, and between the thresholds rint(100 (occ - free) / (occupied -
+/// free)); raw: round(255 shade) when 0..100, else unknown (negate does not apply, as in Nav2).
+/// Alpha, as ROS 1 and Nav2 agree for the pixels map savers write: in trinary mode the opacity is
+/// averaged in as a fourth channel beside R, G and B (grey counts as three equal channels), in
+/// scale mode a pixel that is not opaque is unknown, raw mode ignores it. Rows are flipped so that row 0 of the map is the image's bottom row.
 OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml);
 
-/// Reads the map YAML at `path` and its image.
+/// Reads the map YAML at `path` and its image (PGM or PNG, parseMapImage).
 /// @throws InvalidInput naming the YAML or the image file and the field or the problem
 OccupancyMap loadRosMap(const std::filesystem::path& path);
 

@@ -3,6 +3,7 @@
 #include "arplace/base/error.hpp"
 #include "arplace/eval/config.hpp"
 #include "support/run_cli.hpp"
+#include "support/text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -40,13 +41,6 @@ std::string errorOf(const std::string& yaml) {
     return e.what();
   }
   return "";
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
 }
 
 TEST(EvaluationConfig, ParsesAGoodConfig) {
@@ -116,11 +110,11 @@ TEST(EvaluationConfig, ErrorsNameTheFileTheFieldAndTheValue) {
       {"  sweeps:", "  strategies: [FIXED, FIXED]\n  sweeps:", "eval.yaml: placement.strategies[1]: strategy FIXED listed twice"},
   };
   for (const Case& c : cases) {
-    const std::string message = errorOf(replaced(kGood, c.from, c.to));
+    const std::string message = errorOf(test::replacedOnce(kGood, c.from, c.to));
     EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
   }
-  EXPECT_NE(errorOf(replaced(kGood, "seed: 5\n", "")).find("eval.yaml: seed: missing field"), std::string::npos);
-  const std::string noSweeps = replaced(replaced(kGood, "    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}\n", ""),
+  EXPECT_NE(errorOf(test::replacedOnce(kGood, "seed: 5\n", "")).find("eval.yaml: seed: missing field"), std::string::npos);
+  const std::string noSweeps = test::replacedOnce(test::replacedOnce(kGood, "    object: {sigma_obj: [0.0, 0.1], sigma_rob: 0.05}\n", ""),
                                         "    both: {sigma: 0.2}\n", "");
   EXPECT_NE(errorOf(noSweeps).find("placement.sweeps"), std::string::npos) << errorOf(noSweeps);
   EXPECT_NE(errorOf(kGood + "two_objects: {}\n").find("eval.yaml: two_objects.scene: missing field"), std::string::npos)
@@ -176,16 +170,16 @@ TEST(EvaluationConfig, ParsesAUtilityStudyWithoutPlacementFields) {
   EXPECT_EQ(shipped.utility->repetitions, 6);
   EXPECT_NO_THROW(prepareEvaluation(shipped));
 
-  const std::string message = errorOf(replaced(kUtility, "tasks: {A: 30, B: 330}", "tasks: {A: 30, overall: 5}"));
+  const std::string message = errorOf(test::replacedOnce(kUtility, "tasks: {A: 30, B: 330}", "tasks: {A: 30, overall: 5}"));
   EXPECT_NE(message.find("eval.yaml: utility.tasks.overall: 'overall' is reserved"), std::string::npos) << message;
-  EXPECT_NE(errorOf(replaced(kUtility, "count: 3", "count: 0")).find("eval.yaml: utility.objects.count: must be an integer in [1, 1000]"),
+  EXPECT_NE(errorOf(test::replacedOnce(kUtility, "count: 3", "count: 0")).find("eval.yaml: utility.objects.count: must be an integer in [1, 1000]"),
             std::string::npos);
-  EXPECT_NE(errorOf(replaced(kUtility, "  scene: ../scenes/kitchen.scene.yaml\n", "")).find("eval.yaml: utility.scene: missing field"),
+  EXPECT_NE(errorOf(test::replacedOnce(kUtility, "  scene: ../scenes/kitchen.scene.yaml\n", "")).find("eval.yaml: utility.scene: missing field"),
             std::string::npos);
-  EXPECT_NE(errorOf(replaced(kUtility, "from: [1.82, 2.9]", "from: [1.82]")).find("eval.yaml: utility.robots.from: expected [x, y]"),
+  EXPECT_NE(errorOf(test::replacedOnce(kUtility, "from: [1.82, 2.9]", "from: [1.82]")).find("eval.yaml: utility.robots.from: expected [x, y]"),
             std::string::npos);
   try {
-    prepareEvaluation(parse(replaced(kUtility, "object: cup1", "object: mug")));
+    prepareEvaluation(parse(test::replacedOnce(kUtility, "object: cup1", "object: mug")));
     ADD_FAILURE() << "expected an error";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("eval.yaml: utility.object: no object 'mug'"), std::string::npos) << e.what();
@@ -202,23 +196,23 @@ TEST(EvaluationConfig, PrepareChecksThatThePiecesFit) {
     return "";
   };
   EXPECT_EQ(prepareError(kGood), "");
-  EXPECT_NE(prepareError(replaced(kGood, "object: cup", "object: teapot")).find("eval.yaml: object: type 'teapot' unknown"),
+  EXPECT_NE(prepareError(test::replacedOnce(kGood, "object: cup", "object: teapot")).find("eval.yaml: object: type 'teapot' unknown"),
             std::string::npos);
-  EXPECT_NE(prepareError(replaced(kGood, "arm: right", "grasp: top\narm: right")).find("eval.yaml: grasp: 'top' is not a grasp"),
+  EXPECT_NE(prepareError(test::replacedOnce(kGood, "arm: right", "grasp: top\narm: right")).find("eval.yaml: grasp: 'top' is not a grasp"),
             std::string::npos);
-  EXPECT_NE(prepareError(replaced(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""))
+  EXPECT_NE(prepareError(test::replacedOnce(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""))
                 .find("eval.yaml: capability_map: missing field"),
             std::string::npos);
-  EXPECT_NE(prepareError(replaced(kGood, "b21r_right.capmap", "b21r_left.capmap")).find("eval.yaml: capability_map: the map"),
+  EXPECT_NE(prepareError(test::replacedOnce(kGood, "b21r_right.capmap", "b21r_left.capmap")).find("eval.yaml: capability_map: the map"),
             std::string::npos);
   // Without the capability-map strategies no map is needed.
-  EXPECT_EQ(prepareError(replaced(replaced(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""), "  sweeps:",
+  EXPECT_EQ(prepareError(test::replacedOnce(test::replacedOnce(kGood, "capability_map: ../maps/b21r_right.capmap\n", ""), "  sweeps:",
                                   "  strategies: [ARPLACE, FIXED]\n  sweeps:")),
             "");
-  const std::string nearTable = replaced(kGood, "  sweeps:", "  candidates: {dx_min: -0.1}\n  sweeps:");
+  const std::string nearTable = test::replacedOnce(kGood, "  sweeps:", "  candidates: {dx_min: -0.1}\n  sweeps:");
   EXPECT_NE(prepareError(nearTable).find("eval.yaml: placement.candidates.dx_min: must be <= -(robot radius"), std::string::npos)
       << prepareError(nearTable);
-  EXPECT_NE(prepareError(replaced(kGood, "../models", "../no_models")).find("no_models"), std::string::npos);
+  EXPECT_NE(prepareError(test::replacedOnce(kGood, "../models", "../no_models")).find("no_models"), std::string::npos);
 }
 
 const std::string kTwoObjects = R"(version: 1
@@ -289,7 +283,7 @@ TEST(EvaluationConfig, ParsesATwoObjectStudy) {
       {"sigma_yaw: 0.1", "sigma_yaw: -0.1", "eval.yaml: two_objects.sigma_yaw: must be >= 0"},
   };
   for (const Case& k : cases) {
-    const std::string message = errorOf(replaced(kTwoObjects, k.from, k.to));
+    const std::string message = errorOf(test::replacedOnce(kTwoObjects, k.from, k.to));
     EXPECT_NE(message.find(k.expected), std::string::npos) << "got: " << message;
   }
   auto prepareError = [](const std::string& yaml) -> std::string {
@@ -300,7 +294,7 @@ TEST(EvaluationConfig, ParsesATwoObjectStudy) {
     }
     return "";
   };
-  EXPECT_NE(prepareError(replaced(kTwoObjects, "type: cup", "type: teapot")).find("eval.yaml: two_objects.type: type 'teapot' unknown"),
+  EXPECT_NE(prepareError(test::replacedOnce(kTwoObjects, "type: cup", "type: teapot")).find("eval.yaml: two_objects.type: type 'teapot' unknown"),
             std::string::npos);
 }
 

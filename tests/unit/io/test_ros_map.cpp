@@ -1,10 +1,13 @@
 // ROS map_server maps (io/ros_map.hpp, docs/maps.md): the YAML fields and their errors, PGM images
-// plain and raw, 8 and 16 bits, and map_server's classification of grey values, row order included.
+// plain and raw, 8 and 16 bits, PNG images of every colour type (written by tests/support's own
+// encoder, not libpng), and map_server's classification of grey values, alpha and row order.
 #include "arplace/io/ros_map.hpp"
 
 #include "arplace/base/error.hpp"
 #include "support/errors.hpp"
+#include "support/png_bytes.hpp"
 #include "support/run_cli.hpp"
+#include "support/text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,6 +19,7 @@ namespace ros_map_test {  // named: the unity build puts several test files in o
 
 namespace fs = std::filesystem;
 using arplace::test::messageOf;
+using arplace::test::replacedOnce;
 
 const std::string kYaml =
     "image: office.pgm\n"
@@ -24,13 +28,6 @@ const std::string kYaml =
     "negate: 0\n"
     "occupied_thresh: 0.65\n"
     "free_thresh: 0.196\n";
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 std::string yamlError(const std::string& text) {
   return messageOf([&] { parseRosMapYaml(text, "m.yaml", "/maps"); });
@@ -53,11 +50,11 @@ TEST(RosMapYaml, ReadsTheFieldsAndResolvesTheImageAgainstTheYamlsDirectory) {
   EXPECT_EQ(m.occupiedThresh, 0.65);
   EXPECT_EQ(m.freeThresh, 0.196);
   EXPECT_EQ(m.mode, RosMapMode::Trinary);
-  EXPECT_EQ(parseRosMapYaml(replaced(kYaml, "office.pgm", "/abs/o.pgm"), "m.yaml", "/maps").image, fs::path("/abs/o.pgm"));
+  EXPECT_EQ(parseRosMapYaml(replacedOnce(kYaml, "office.pgm", "/abs/o.pgm"), "m.yaml", "/maps").image, fs::path("/abs/o.pgm"));
   // negate as ROS 1 (an integer) or Nav2 (also a boolean) writes it; mode in any case.
-  EXPECT_TRUE(parseRosMapYaml(replaced(kYaml, "negate: 0", "negate: 1"), "m.yaml", "/").negate);
-  EXPECT_TRUE(parseRosMapYaml(replaced(kYaml, "negate: 0", "negate: true"), "m.yaml", "/").negate);
-  EXPECT_FALSE(parseRosMapYaml(replaced(kYaml, "negate: 0", "negate: False"), "m.yaml", "/").negate);
+  EXPECT_TRUE(parseRosMapYaml(replacedOnce(kYaml, "negate: 0", "negate: 1"), "m.yaml", "/").negate);
+  EXPECT_TRUE(parseRosMapYaml(replacedOnce(kYaml, "negate: 0", "negate: true"), "m.yaml", "/").negate);
+  EXPECT_FALSE(parseRosMapYaml(replacedOnce(kYaml, "negate: 0", "negate: False"), "m.yaml", "/").negate);
   EXPECT_EQ(parseRosMapYaml(kYaml + "mode: Scale\n", "m.yaml", "/").mode, RosMapMode::Scale);
   EXPECT_EQ(parseRosMapYaml(kYaml + "mode: raw\n", "m.yaml", "/").mode, RosMapMode::Raw);
 }
@@ -67,17 +64,17 @@ TEST(RosMapYaml, ErrorsNameTheFileTheFieldAndTheValue) {
     std::string yaml;
     std::string expected;
   } cases[] = {
-      {replaced(kYaml, "image: office.pgm\n", ""), "m.yaml: image: missing field"},
-      {replaced(kYaml, "resolution: 0.05", "resolution: 0"), "m.yaml: resolution: must be > 0"},
-      {replaced(kYaml, "resolution: 0.05", "resolution: .nan"), "m.yaml: resolution"},
-      {replaced(kYaml, "[-10.0, -5.5, 0.0]", "[-10.0, -5.5]"), "m.yaml: origin: expected [x, y, yaw]"},
-      {replaced(kYaml, "negate: 0", "negate: maybe"), "m.yaml: negate: expected 0, 1, true or false, got 'maybe'"},
-      {replaced(kYaml, "occupied_thresh: 0.65", "occupied_thresh: 1.5"), "m.yaml: occupied_thresh: must be in [0, 1]"},
-      {replaced(kYaml, "free_thresh: 0.196", "free_thresh: 0.7"), "m.yaml: free_thresh: must be below occupied_thresh 0.65"},
+      {replacedOnce(kYaml, "image: office.pgm\n", ""), "m.yaml: image: missing field"},
+      {replacedOnce(kYaml, "resolution: 0.05", "resolution: 0"), "m.yaml: resolution: must be > 0"},
+      {replacedOnce(kYaml, "resolution: 0.05", "resolution: .nan"), "m.yaml: resolution"},
+      {replacedOnce(kYaml, "[-10.0, -5.5, 0.0]", "[-10.0, -5.5]"), "m.yaml: origin: expected [x, y, yaw]"},
+      {replacedOnce(kYaml, "negate: 0", "negate: maybe"), "m.yaml: negate: expected 0, 1, true or false, got 'maybe'"},
+      {replacedOnce(kYaml, "occupied_thresh: 0.65", "occupied_thresh: 1.5"), "m.yaml: occupied_thresh: must be in [0, 1]"},
+      {replacedOnce(kYaml, "free_thresh: 0.196", "free_thresh: 0.7"), "m.yaml: free_thresh: must be below occupied_thresh 0.65"},
       {kYaml + "mode: fuzzy\n", "m.yaml: mode: expected trinary, scale or raw, got 'fuzzy'"},
       {kYaml + "colour: red\n", "m.yaml: colour: unknown field"},
       {kYaml + "negate: 1\n", "m.yaml: negate: duplicate field"},
-      {replaced(kYaml, "image: office.pgm", "image: \"of\\0fice.pgm\""), "m.yaml: image: the path contains a NUL byte"},
+      {replacedOnce(kYaml, "image: office.pgm", "image: \"of\\0fice.pgm\""), "m.yaml: image: the path contains a NUL byte"},
       {"", "m.yaml: empty document"},
   };
   for (const auto& c : cases) {
@@ -91,15 +88,15 @@ TEST(Pgm, ReadsPlainAndRawImagesOfEightAndSixteenBits) {
   EXPECT_EQ(plain.width, 3);
   EXPECT_EQ(plain.height, 2);
   EXPECT_EQ(plain.maxval, 255);
-  EXPECT_EQ(plain.samples, (std::vector<std::uint16_t>{0, 128, 255, 10, 20, 30}));
+  EXPECT_EQ(plain.samples, (std::vector<std::uint32_t>{0, 128, 255, 10, 20, 30}));
   // Raw: exactly one whitespace byte after maxval, so a first sample of 10 (a newline) is data.
   const GreyImage raw = parsePgm(pgm8(2, {10, 32, 0, 255}), "b.pgm");
-  EXPECT_EQ(raw.samples, (std::vector<std::uint16_t>{10, 32, 0, 255}));
+  EXPECT_EQ(raw.samples, (std::vector<std::uint32_t>{10, 32, 0, 255}));
   std::string wide = "P5 2 1 65535\n";
   for (int v : {0x12, 0x34, 0xff, 0xfe}) wide.push_back(static_cast<char>(v));
   const GreyImage sixteen = parsePgm(wide, "c.pgm");
   EXPECT_EQ(sixteen.maxval, 65535);
-  EXPECT_EQ(sixteen.samples, (std::vector<std::uint16_t>{0x1234, 0xfffe}));  // big endian
+  EXPECT_EQ(sixteen.samples, (std::vector<std::uint32_t>{0x1234, 0xfffe}));  // big endian
 }
 
 TEST(Pgm, MalformedImagesAreRefusedNamingTheFile) {
@@ -183,6 +180,124 @@ TEST(RosMapOccupancy, SixteenBitImagesReadAsTheirEightBitScale) {
             occupancyFromImage(parsePgm(pgm8(256, eight), "e.pgm"), yaml).cells);
 }
 
+
+// ---- PNG ----
+
+using arplace::test::PngSpec;
+using arplace::test::pngBytes;
+
+std::string bytesOf(std::initializer_list<int> values) {
+  std::string out;
+  for (int v : values) out.push_back(static_cast<char>(v));
+  return out;
+}
+
+std::vector<std::int8_t> cellsOf(const std::string& png, const RosMapYaml& yaml) {
+  return occupancyFromImage(parsePng(png, "m.png"), yaml).cells;
+}
+
+TEST(Png, GreyImagesOfEveryDepthReadAsThePgmOfTheSameShades) {
+  const RosMapYaml yaml = parseRosMapYaml(kYaml, "m.yaml", "/");
+  const GreyImage grey = parsePng(arplace::test::greyPng(3, {254, 0, 205, 10, 20, 30}), "m.png");
+  EXPECT_EQ(grey.width, 3);
+  EXPECT_EQ(grey.height, 2);
+  EXPECT_EQ(grey.maxval, 255);
+  EXPECT_EQ(grey.channels, 1);
+  EXPECT_TRUE(grey.alpha.empty());
+  EXPECT_EQ(grey.samples, (std::vector<std::uint32_t>{254, 0, 205, 10, 20, 30}));
+  EXPECT_EQ(occupancyFromImage(grey, yaml).cells,
+            occupancyFromImage(parsePgm(pgm8(3, {254, 0, 205, 10, 20, 30}), "m.pgm"), yaml).cells);
+  // 16 bits keep their 16 bits (big endian in the file).
+  PngSpec wide{.width = 2, .height = 1, .bitDepth = 16, .colourType = 0, .palette = {}, .trns = {}};
+  const GreyImage sixteen = parsePng(pngBytes(wide, {bytesOf({0x12, 0x34, 0xff, 0xfe})}), "m.png");
+  EXPECT_EQ(sixteen.maxval, 65535);
+  EXPECT_EQ(sixteen.samples, (std::vector<std::uint32_t>{0x1234, 0xfffe}));
+  // 1 bit per pixel (black, white, white, black) is scaled to 0 / 255.
+  PngSpec bits{.width = 4, .height = 1, .bitDepth = 1, .colourType = 0, .palette = {}, .trns = {}};
+  EXPECT_EQ(cellsOf(pngBytes(bits, {bytesOf({0x60})}), yaml), (std::vector<std::int8_t>{100, 0, 0, 100}));
+}
+
+TEST(Png, ColourIsTheMeanOfTheChannelsAndPalettesAreResolved) {
+  const RosMapYaml yaml = parseRosMapYaml(kYaml, "m.yaml", "/");
+  // Pure red: shade 1/3, occ 0.667 > 0.65, occupied; pure yellow: occ 0.333, unknown; near white free.
+  PngSpec rgb{.width = 3, .height = 1, .bitDepth = 8, .colourType = 2, .palette = {}, .trns = {}};
+  const GreyImage image = parsePng(pngBytes(rgb, {bytesOf({255, 0, 0, 255, 255, 0, 254, 254, 254})}), "m.png");
+  EXPECT_EQ(image.channels, 3);
+  EXPECT_EQ(image.samples, (std::vector<std::uint32_t>{255, 510, 762}));
+  EXPECT_EQ(occupancyFromImage(image, yaml).cells, (std::vector<std::int8_t>{100, -1, 0}));
+  // A palette's indices stand for their colours (ROS 1 would read the index as the grey value).
+  PngSpec indexed{.width = 3, .height = 1, .bitDepth = 8, .colourType = 3,
+                  .palette = {254, 254, 254, 0, 0, 0, 205, 205, 205}, .trns = {}};
+  EXPECT_EQ(cellsOf(pngBytes(indexed, {bytesOf({1, 0, 2})}), yaml), (std::vector<std::int8_t>{100, 0, -1}));
+}
+
+TEST(Png, AlphaCountsAsMapServerCountsIt) {
+  RosMapYaml yaml = parseRosMapYaml(kYaml, "m.yaml", "/");
+  // RGBA: opaque white, transparent white, transparent black, half-transparent white.
+  PngSpec rgba{.width = 4, .height = 1, .bitDepth = 8, .colourType = 6, .palette = {}, .trns = {}};
+  const std::string png =
+      pngBytes(rgba, {bytesOf({255, 255, 255, 255, 255, 255, 255, 0, 0, 0, 0, 0, 255, 255, 255, 128})});
+  // Trinary: the opacity is a fourth channel of the mean: transparent white has occ 0.25
+  // (unknown), transparent black occ 1 (occupied), half-transparent white occ 0.125 (free).
+  EXPECT_EQ(cellsOf(png, yaml), (std::vector<std::int8_t>{0, -1, 100, 0}));
+  // Scale: a pixel that is not opaque is unknown.
+  yaml.mode = RosMapMode::Scale;
+  EXPECT_EQ(cellsOf(png, yaml), (std::vector<std::int8_t>{0, -1, -1, -1}));
+  // Raw: alpha is ignored (white 255 is above 100: unknown; black is 0).
+  yaml.mode = RosMapMode::Raw;
+  EXPECT_EQ(cellsOf(png, yaml), (std::vector<std::int8_t>{-1, -1, 0, -1}));
+  // Grey + alpha: grey counts three times, as R, G and B (opaque black: occ 0.75, occupied;
+  // transparent white: occ 0.25, unknown); a tRNS chunk that makes grey 0 transparent.
+  yaml.mode = RosMapMode::Trinary;
+  PngSpec greyAlpha{.width = 2, .height = 1, .bitDepth = 8, .colourType = 4, .palette = {}, .trns = {}};
+  EXPECT_EQ(cellsOf(pngBytes(greyAlpha, {bytesOf({0, 255, 255, 0})}), yaml), (std::vector<std::int8_t>{100, -1}));
+  PngSpec keyed{.width = 2, .height = 1, .bitDepth = 8, .colourType = 0, .palette = {}, .trns = {0, 0}};
+  const GreyImage withKey = parsePng(pngBytes(keyed, {bytesOf({0, 255})}), "m.png");
+  EXPECT_EQ(withKey.alpha, (std::vector<std::uint16_t>{0, 255}));
+}
+
+TEST(Png, InterlacedImagesReadAsTheirPlainTwin) {
+  // Adam7 for a 3 x 3 grey image: passes 1 (0,0), 4 (2,0), 5 (0,2), (2,2), 6 (1,0), (1,2), 7
+  // row 1; passes 2 and 3 are empty.
+  const std::vector<int> v = {0, 50, 100, 150, 200, 250, 254, 1, 205};
+  std::string file = arplace::test::greyPng(3, v);
+  // Rebuild IHDR and IDAT by hand: interlace byte 1 and the passes' rows.
+  PngSpec spec{.width = 3, .height = 3, .bitDepth = 8, .colourType = 0, .palette = {}, .trns = {}};
+  const std::vector<std::string> passes = {bytesOf({v[0]}),       bytesOf({v[2]}), bytesOf({v[6], v[8]}),
+                                           bytesOf({v[1]}),     bytesOf({v[7]}), bytesOf({v[3], v[4], v[5]})};
+  std::string interlaced = pngBytes(spec, passes);
+  // pngBytes wrote interlace 0 in IHDR: byte 28 of the file (8 signature + 8 chunk head + 12).
+  interlaced[8 + 8 + 12] = 1;
+  // Fix IHDR's CRC (bytes 29..32) for the changed byte.
+  const std::string body = interlaced.substr(12, 17);
+  const auto crc = static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(body.data()), 17));
+  for (int i = 0; i < 4; ++i) interlaced[29 + i] = static_cast<char>((crc >> (24 - 8 * i)) & 0xffu);
+  EXPECT_EQ(parsePng(interlaced, "i.png").samples, parsePng(file, "p.png").samples);
+}
+
+TEST(Png, MalformedAndOversizedFilesAreRefusedNamingTheFile) {
+  const std::string good = arplace::test::greyPng(2, {0, 255});
+  std::string badCrc = good;
+  badCrc[30] = static_cast<char>(badCrc[30] ^ 0x55);
+  PngSpec huge{.width = 70000, .height = 1, .bitDepth = 8, .colourType = 0, .palette = {}, .trns = {}};
+  PngSpec many{.width = 20000, .height = 20000, .bitDepth = 8, .colourType = 0, .palette = {}, .trns = {}};
+  const struct {
+    std::string bytes;
+    std::string expected;
+  } cases[] = {
+      {"GIF89a", "x.png: not a PNG image (no PNG signature)"},
+      {good.substr(0, 40), "x.png: not a readable PNG image ("},
+      {badCrc, "x.png: not a readable PNG image (header: IHDR: CRC error)"},
+      {pngBytes(huge, {}), "x.png: not a readable PNG image (header: Invalid IHDR data; Image width exceeds user limit in IHDR)"},
+      {pngBytes(many, {}), "x.png: 20000 x 20000 pixels, more than the limit of 100000000"},
+      {good.substr(0, good.size() - 20), "x.png: not a readable PNG image (raster"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = messageOf([&] { parsePng(c.bytes, "x.png"); });
+    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message << "\nexpected: " << c.expected;
+  }
+}
+
 TEST(RosMapFiles, LoadsAMapAndItsImageAndNamesTheFileThatFails) {
   const fs::path dir = arplace::test::freshTestDir("arplace_ros_map");
   std::ofstream(dir / "office.yaml") << kYaml;
@@ -193,9 +308,15 @@ TEST(RosMapFiles, LoadsAMapAndItsImageAndNamesTheFileThatFails) {
   fs::remove(dir / "office.pgm");
   EXPECT_NE(messageOf([&] { loadRosMap(dir / "office.yaml"); }).find((dir / "office.pgm").string() + ": cannot read"),
             std::string::npos);
-  std::ofstream(dir / "png.yaml") << replaced(kYaml, "office.pgm", "office.png");
+  // The format is the file's, whatever its name: a PNG, a PGM called .png, and a JPEG.
+  std::ofstream(dir / "png.yaml") << replacedOnce(kYaml, "office.pgm", "office.png");
+  std::ofstream(dir / "office.png", std::ios::binary) << arplace::test::greyPng(2, {254, 0});
+  EXPECT_EQ(loadRosMap(dir / "png.yaml").cells, (std::vector<std::int8_t>{0, 100}));
+  std::ofstream(dir / "office.png", std::ios::binary) << pgm8(2, {0, 254});
+  EXPECT_EQ(loadRosMap(dir / "png.yaml").cells, (std::vector<std::int8_t>{100, 0}));
+  std::ofstream(dir / "office.png", std::ios::binary) << std::string("\xff\xd8\xff\xe0 JFIF", 10);
   EXPECT_NE(messageOf([&] { loadRosMap(dir / "png.yaml"); })
-                .find("png.yaml: image: 'office.png': only PGM images (P2, P5) are read so far"),
+                .find((dir / "office.png").string() + ": not a PGM (P2, P5) or PNG image"),
             std::string::npos);
   fs::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 #include "arplace/base/error.hpp"
 #include "arplace/sim/runner_config.hpp"
 #include "support/run_cli.hpp"
+#include "support/text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -167,12 +168,6 @@ std::string regularRegion(int n) {
 }
 
 TEST(GatherConfigYaml, ErrorsNameFileFieldAndValue) {
-  const auto replace = [](std::string text, const std::string& from, const std::string& to) {
-    const auto pos = text.find(from);
-    EXPECT_NE(pos, std::string::npos) << from;
-    if (pos != std::string::npos) text.replace(pos, from.size(), to);
-    return text;
-  };
   struct Case {
     std::string yaml;
     std::string expected;
@@ -180,24 +175,24 @@ TEST(GatherConfigYaml, ErrorsNameFileFieldAndValue) {
   const Case cases[] = {
       {"", "g.yaml: empty document (expected a map of gather fields)"},
       {"[1, 2", "g.yaml: not valid YAML"},
-      {replace(kMinimal, "robot: robots/b21r.yaml\n", ""), "g.yaml: robot: missing field"},
+      {test::replacedOnce(kMinimal, "robot: robots/b21r.yaml\n", ""), "g.yaml: robot: missing field"},
       {kMinimal + "colour: red\n", "g.yaml: colour: unknown field"},
-      {replace(kMinimal, "robot: robots/b21r.yaml", "robot: \"robots/b\\0.yaml\""),
+      {test::replacedOnce(kMinimal, "robot: robots/b21r.yaml", "robot: \"robots/b\\0.yaml\""),
        "g.yaml: robot: the path contains a NUL byte"},
       {kMinimal + "seed: 4\n", "g.yaml: seed: duplicate field"},
-      {replace(kMinimal, "arm: right", "arm: middle"), "g.yaml: arm: unknown arm 'middle' (expected right or left) (line 3"},
-      {replace(kMinimal, "seed: 3", "seed: -3"), "g.yaml: seed: expected a non-negative 64-bit integer, got '-3'"},
-      {replace(kMinimal, "seed: 3", "seed: '3'"), "g.yaml: seed: expected a non-negative"},
-      {replace(kMinimal, "grasp: side", "grasp: pinch"), "g.yaml: object: missing field (no default object for grasp 'pinch')"},
+      {test::replacedOnce(kMinimal, "arm: right", "arm: middle"), "g.yaml: arm: unknown arm 'middle' (expected right or left) (line 3"},
+      {test::replacedOnce(kMinimal, "seed: 3", "seed: -3"), "g.yaml: seed: expected a non-negative 64-bit integer, got '-3'"},
+      {test::replacedOnce(kMinimal, "seed: 3", "seed: '3'"), "g.yaml: seed: expected a non-negative"},
+      {test::replacedOnce(kMinimal, "grasp: side", "grasp: pinch"), "g.yaml: object: missing field (no default object for grasp 'pinch')"},
       {kMinimal + "object: glass\n", "g.yaml: object: the glass is grasped with the top grasp, not 'side'"},
       {kMinimal + "object: spoon\n", "g.yaml: object: unknown object 'spoon'"},
-      {replace(kMinimal, "[0.07, 0.27, 0.1]", "[0.27, 0.07, 0.1]"), "g.yaml: design.obj_dx: last 0.07 must be >= first 0.27"},
-      {replace(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, 0.27, 0]"), "g.yaml: design.obj_dx[2]: step must be > 0, got '0'"},
-      {replace(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, .nan, 0.1]"), "g.yaml: design.obj_dx[1]"},
-      {replace(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, 0.27]"), "g.yaml: design.obj_dx: expected [first, last, step] (3 numbers), got 2 entries"},
-      {replace(kMinimal, "[-2.5, -1.5, 0.5]", "[-4, 4, 0.5]"), "g.yaml: design.obj_dpsi: an angle range must span less than 2 pi"},
-      {replace(kMinimal, "[-0.93, -0.13, 0.05]", "[-1000, 0, 0.00001]"), "g.yaml: design.rob_dx: more than 100000 values"},
-      {replace(kMinimal, "  rob_dy: [-0.30, 0.50, 0.05]\n", ""), "g.yaml: design.rob_dy: missing field"},
+      {test::replacedOnce(kMinimal, "[0.07, 0.27, 0.1]", "[0.27, 0.07, 0.1]"), "g.yaml: design.obj_dx: last 0.07 must be >= first 0.27"},
+      {test::replacedOnce(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, 0.27, 0]"), "g.yaml: design.obj_dx[2]: step must be > 0, got '0'"},
+      {test::replacedOnce(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, .nan, 0.1]"), "g.yaml: design.obj_dx[1]"},
+      {test::replacedOnce(kMinimal, "[0.07, 0.27, 0.1]", "[0.07, 0.27]"), "g.yaml: design.obj_dx: expected [first, last, step] (3 numbers), got 2 entries"},
+      {test::replacedOnce(kMinimal, "[-2.5, -1.5, 0.5]", "[-4, 4, 0.5]"), "g.yaml: design.obj_dpsi: an angle range must span less than 2 pi"},
+      {test::replacedOnce(kMinimal, "[-0.93, -0.13, 0.05]", "[-1000, 0, 0.00001]"), "g.yaml: design.rob_dx: more than 100000 values"},
+      {test::replacedOnce(kMinimal, "  rob_dy: [-0.30, 0.50, 0.05]\n", ""), "g.yaml: design.rob_dy: missing field"},
       {kMinimal + "strategy: spiral\n", "g.yaml: strategy: unknown strategy 'spiral'"},
       {kMinimal + "strategy: human_biased\n", "g.yaml: strategy: human_biased needs parameters"},
       {kMinimal + "strategy: {human_biased: {ring: 0.05}}\n", "g.yaml: strategy.human_biased: give either region"},
@@ -206,12 +201,12 @@ TEST(GatherConfigYaml, ErrorsNameFileFieldAndValue) {
       {kMinimal + "strategy: {human_biased: {region: [[0, 0], [1, 1]]}}\n", "strategy.human_biased.region: a region needs at least 3"},
       {kMinimal + "strategy: {human_biased: {region: " + regularRegion(1001) + "}}\n",
        "strategy.human_biased.region: a region has at most 1000 vertices, got 1001"},
-      {replace(replace(replace(kMinimal, "rob_dx: [-0.93, -0.13, 0.05]", "rob_dx: [-1, 0, 0.0001]"),
+      {test::replacedOnce(test::replacedOnce(test::replacedOnce(kMinimal, "rob_dx: [-0.93, -0.13, 0.05]", "rob_dx: [-1, 0, 0.0001]"),
                        "rob_dy: [-0.30, 0.50, 0.05]", "rob_dy: [0, 0.01, 0.0001]"),
                "obj_dx: [0.07, 0.27, 0.1]", "obj_dx: [0.07, 0.07, 0.1]") +  // 3 poses x 1010101 bases
            "strategy: {human_biased: {centre: [-0.5, 0.1], radius: 0.05}}\n",
        "g.yaml: strategy.human_biased: explores at most 10^6 base positions per object pose, the design has 1010101"},
-      {replace(replace(kMinimal, "rob_dx: [-0.93, -0.13, 0.05]", "rob_dx: [-1, 0, 0.001]"), "rob_dy: [-0.30, 0.50, 0.05]",
+      {test::replacedOnce(test::replacedOnce(kMinimal, "rob_dx: [-0.93, -0.13, 0.05]", "rob_dx: [-1, 0, 0.001]"), "rob_dy: [-0.30, 0.50, 0.05]",
                "rob_dy: [0, 0.6, 0.001]"),  // 9 poses x 1001 x 601 base positions
        "g.yaml: design: more than 5000000 episodes ("},
       {kMinimal + "runner: bullet\n", "g.yaml: runner: unknown runner 'bullet'"},
@@ -223,7 +218,7 @@ TEST(GatherConfigYaml, ErrorsNameFileFieldAndValue) {
       {kMinimal + "prefilters: [capability_map]\n", "g.yaml: prefilters[0].capability_map: needs the map file"},
       {kMinimal + "prefilters: [{table_distance: {radius: 0}}]\n", "g.yaml: prefilters[0].table_distance.radius: must be > 0"},
       {kMinimal + "version: 2\n", "g.yaml: version: unsupported version '2'"},
-      {replace(kMinimal, "grasp: side", "grasp: top") + "runner: analytic\nobject: knife\n", ""},
+      {test::replacedOnce(kMinimal, "grasp: side", "grasp: top") + "runner: analytic\nobject: knife\n", ""},
   };
   for (const Case& c : cases) {
     const std::string message = gatherConfigErrorOf(c.yaml);
