@@ -117,7 +117,8 @@ nlohmann::json choiceJson(const PlaceChoice& c) {
 }
 
 nlohmann::json countersJson(const SessionCounters& c) {
-  return {{"object_arplaces", c.objectArplaces}, {"occupancy", c.occupancy},       {"repeller", c.repeller},
+  return {{"object_arplaces", c.objectArplaces}, {"occupancy", c.occupancy},       {"static_map", c.staticMap},
+          {"repeller", c.repeller},
           {"combined", c.combined},              {"two_object", c.twoObject},      {"pair_combined", c.pairCombined},
           {"blocked", c.blocked},                {"travel_time", c.travelTime},    {"utility", c.utility},
           {"plan_inputs", c.planInputs},         {"plans", c.plans}};
@@ -126,7 +127,8 @@ nlohmann::json countersJson(const SessionCounters& c) {
 std::string countersText(const SessionCounters& c) {
   std::ostringstream s;
   const std::pair<const char*, int> items[] = {
-      {"object ARPlaces", c.objectArplaces}, {"obstacle grid", c.occupancy}, {"repeller", c.repeller},
+      {"object ARPlaces", c.objectArplaces}, {"obstacle grid", c.occupancy}, {"map occupancy", c.staticMap},
+      {"repeller", c.repeller},
       {"combined grids", c.combined},        {"two-object place", c.twoObject}, {"two-object combined", c.pairCombined},
       {"passability", c.blocked},            {"travel time", c.travelTime}, {"utilities", c.utility},
       {"plan inputs", c.planInputs},         {"plans", c.plans}};

@@ -2,6 +2,7 @@
 
 #include "arplace/base/error.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/ros_map.hpp"
 #include "arplace/io/catalog_yaml.hpp"
 #include "arplace/io/grid_json.hpp"
 #include "arplace/io/result_json.hpp"
@@ -31,6 +32,7 @@ struct QueryArgs {
   std::string json;
   std::string grid;
   std::string layers;
+  std::string rosMap;
   double repellerRadius = 0.25;
   bool noDiagnosis = false;
   bool plans = false;
@@ -77,10 +79,14 @@ std::vector<std::string> queriedObjects(const QueryArgs& args, const Scene& scen
 }
 
 // <dir>/<stem>_utility<ext> beside the probability picture <dir>/<stem><ext>.
-std::filesystem::path utilityPngPath(const std::filesystem::path& png) {
-  const std::string ext = png.has_extension() ? png.extension().string() : std::string(".png");
-  return png.parent_path() / (png.stem().string() + "_utility" + ext);
+// The file beside `path` whose stem has `suffix` appended: out.png -> out_utility.png.
+std::filesystem::path suffixedPath(const std::filesystem::path& path, const std::string& suffix,
+                                   const std::string& defaultExtension) {
+  const std::string ext = path.has_extension() ? path.extension().string() : defaultExtension;
+  return path.parent_path() / (path.stem().string() + suffix + ext);
 }
+
+std::filesystem::path utilityPngPath(const std::filesystem::path& png) { return suffixedPath(png, "_utility", ".png"); }
 
 std::string seconds(double t) {
   if (!std::isfinite(t)) return "inf";
@@ -147,6 +153,8 @@ int runQuery(const QueryArgs& args) {
   requireInRange("--repeller-radius", args.repellerRadius, kMinRepellerRadius, kMaxRepellerRadius, "m");
   const bool toStdout = checkOutputOptions({{"--json", args.json}, {"--png", args.png}, {"--grid", args.grid}},
                                         {{"--layers", args.layers}});
+  if (args.rosMap == io::kStdoutPath)
+    throw InvalidInput("", "--ros-map", "writes two files (OUT.yaml and OUT.pgm), it cannot be '-' (stdout)");
   const Scene scene = io::loadScene(args.scene);
   const ModelCatalog catalog = io::loadCatalog(io::modelsDirectory(scene, args.scene));
   const std::vector<std::string> names = queriedObjects(args, scene);
@@ -193,12 +201,24 @@ int runQuery(const QueryArgs& args) {
       render::writeGridPng(answer.utility, utilityPngPath(args.png), render::ColorScale::Utility, u);
     }
   }
+  if (!args.rosMap.empty()) {
+    io::saveRosMap(answer.probability, args.rosMap, io::GreyScale{0.0, 1.0, "probability of success for " + what});
+    if (!answer.utility.data().empty()) {
+      io::saveRosMap(answer.utility, suffixedPath(args.rosMap, "_utility", ".yaml"),
+                     io::finiteRange(answer.utility, "utility for " + what + " [s]"));
+      io::saveRosMap(answer.travelSeconds, suffixedPath(args.rosMap, "_travel_time", ".yaml"),
+                     io::finiteRange(answer.travelSeconds, "travel time for " + what + " [s]"));
+    }
+  }
   if (!args.layers.empty()) {
     createOutputDirectory(args.layers, "--layers");
     for (const Layer& layer : answer.layers) {
       render::Overlay overlay = overlayFor(scene, catalog, what + ": " + layer.name.substr(3), args.repellerRadius);
       render::writeGridPng(layer.grid, std::filesystem::path(args.layers) / (layer.name + ".png"),
                            render::ColorScale::Probability, overlay);
+      if (!args.rosMap.empty())
+        io::saveRosMap(layer.grid, std::filesystem::path(args.layers) / (layer.name + ".yaml"),
+                       io::GreyScale{0.0, 1.0, what + ": " + layer.name.substr(3)});
     }
   }
   report.timingMs["total_command"] =
@@ -266,6 +286,10 @@ Runner addQueryCommand(CLI::App& app) {
   sub->add_option("--layers", args->layers,
                   "directory (created if missing) for a PNG of every intermediate grid: per edge, arm and type, "
                   "merged, unoccupied (1 - p_O), repeller, combined");
+  sub->add_option("--ros-map", args->rosMap,
+                  "write the final probability grid as a ROS map_server map OUT.yaml + OUT.pgm (mode scale, grey "
+                  "= p, white p = 1), the utility and travel time beside it as OUT_utility.yaml and "
+                  "OUT_travel_time.yaml (grey = their finite range), and with --layers every layer too");
   sub->add_option("--repeller-radius", args->repellerRadius,
                   "distance at which the repeller of a failure reaches 1 [m], in [0.001, 100] (default 0.25)");
   sub->add_flag("--no-diagnosis", args->noDiagnosis, "skip the diagnosis (it recomputes the query up to twice)");

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace arplace::io {
@@ -217,6 +218,61 @@ OccupancyMap loadRosMap(const std::filesystem::path& path) {
   const std::filesystem::path dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   const RosMapYaml yaml = parseRosMapYaml(readFile(path), path.string(), dir);
   return occupancyFromImage(parseMapImage(readFile(yaml.image), yaml.image.string()), yaml);
+}
+
+GreyScale finiteRange(const Grid& grid, std::string what) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const float v : grid.data()) {
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, static_cast<double>(v));
+    hi = std::max(hi, static_cast<double>(v));
+  }
+  if (!(lo <= hi)) lo = 0.0, hi = 1.0;
+  if (hi == lo) hi = lo + 1.0;
+  return GreyScale{lo, hi, std::move(what)};
+}
+
+std::uint8_t greyLevel(double value, const GreyScale& scale) {
+  if (std::isnan(value)) return 0;
+  const double g = std::round(255.0 * (value - scale.lo) / (scale.hi - scale.lo));
+  return static_cast<std::uint8_t>(std::clamp(std::isfinite(g) ? g : (g > 0.0 ? 255.0 : 0.0), 0.0, 255.0));
+}
+
+void saveRosMap(const Grid& grid, const std::filesystem::path& yamlPath, const GreyScale& scale) {
+  if (yamlPath == kStdoutPath)
+    throw InvalidInput(yamlPath.string(), "", "a map is two files (YAML and PGM), it cannot go to standard output");
+  std::filesystem::path image = yamlPath;
+  image.replace_extension(".pgm");
+  if (image == yamlPath)
+    throw InvalidInput(yamlPath.string(), "", "the map's YAML cannot end in .pgm: its image would replace it");
+  ARPLACE_REQUIRE(grid.width() > 0 && grid.height() > 0, "a map needs at least one cell");
+  ARPLACE_REQUIRE(std::isfinite(scale.lo) && std::isfinite(scale.hi) && scale.lo < scale.hi,
+                  "grey scale must be finite with lo < hi");
+  const GridGeometry& g = grid.geometry();
+  std::string pgm = "P5\n# CREATOR: arplace (" + scale.what + ")\n" + std::to_string(g.width) + " " +
+                    std::to_string(g.height) + "\n255\n";
+  const std::size_t header = pgm.size();
+  pgm.resize(header + g.cellCount());
+  for (int row = 0; row < g.height; ++row) {
+    const int iy = g.height - 1 - row;  // the image's top row is the grid's last
+    for (int ix = 0; ix < g.width; ++ix)
+      pgm[header + static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(ix)] =
+          static_cast<char>(greyLevel(grid.at(ix, iy), scale));
+  }
+  std::string yaml = "# ARPlace: " + scale.what + ", grey 0 (black) = " + yaml::formatNumber(scale.lo) +
+                     " .. 255 (white) = " + yaml::formatNumber(scale.hi) +
+                     " linearly; occupancy as loaded = rint(100 (1 - grey / 255))\n";
+  yaml += "image: " + yaml::formatString(image.filename().string()) + "\n";
+  yaml += "mode: scale\n";
+  yaml += "resolution: " + yaml::formatNumber(g.resolution) + "\n";
+  // To the nanometre: the lattice's i * r (0.8500000000000001) reads as 0.85.
+  const auto nanometres = [](double v) { return yaml::formatNumber(std::round(v * 1e9) / 1e9 + 0.0); };
+  yaml += "origin: [" + nanometres(g.origin.x()) + ", " + nanometres(g.origin.y()) + ", 0]\n";
+  yaml += "negate: 0\n";
+  yaml += "occupied_thresh: 1\n";
+  yaml += "free_thresh: 0\n";
+  writeFileAtomically(image, pgm);
+  writeFileAtomically(yamlPath, yaml);
 }
 
 }  // namespace arplace::io

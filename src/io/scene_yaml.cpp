@@ -3,6 +3,7 @@
 #include "arplace/base/error.hpp"
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/ros_map.hpp"
 #include "arplace/io/strict_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -219,11 +220,30 @@ void parseTask(const Reader& r, const YAML::Node& n, TaskWeights& task) {
   }
 }
 
+// map: {file: maps/office.yaml, unknown: occupied | free}; the cells are read by loadScene.
+SceneMap parseMap(const Reader& r, const YAML::Node& n) {
+  if (!n.IsMap()) r.fail("map", "expected {file: <map_server YAML>, unknown: occupied | free}, got " + describe(n), n);
+  const MapView m(r, n, "map", {"file", "unknown"});
+  SceneMap map;
+  map.file = r.filePath(m.require("file"), m.path("file"));
+  if (auto v = m.get("unknown")) {
+    const std::string u = r.string(*v, m.path("unknown"));
+    if (u == "occupied") {
+      map.unknown = UnknownCells::Occupied;
+    } else if (u == "free") {
+      map.unknown = UnknownCells::Free;
+    } else {
+      r.fail(m.path("unknown"), "expected occupied or free, got " + describe(*v), *v);
+    }
+  }
+  return map;
+}
+
 Scene parseSceneRoot(const Reader& r, const YAML::Node& root) {
   if (!root.IsMap()) r.fail("", "expected a map of scene fields at the top level, got " + describe(root), root);
   const MapView m(r, root, "",
                   {"version", "grid", "samples", "robot", "tables", "obstacles", "objects", "failures", "task",
-                   "models", "put_down"});
+                   "models", "put_down", "map"});
   Scene scene;
   r.version(m.require("version"));
   scene.version = 1;
@@ -252,40 +272,12 @@ Scene parseSceneRoot(const Reader& r, const YAML::Node& root) {
   if (auto v = m.get("task")) parseTask(r, *v, scene.task);
   if (auto v = m.get("models")) scene.models = r.filePath(*v, "models");
   if (auto v = m.get("put_down")) scene.putDown = r.pose(*v, "put_down");
+  if (auto v = m.get("map")) scene.map = parseMap(r, *v);
   return scene;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Writing
-
-bool isNullWord(const std::string& s) { return s == "~" || s == "null" || s == "Null" || s == "NULL"; }
-
-// A YAML scalar that reads back to exactly `s` as a string: plain when safe, else double-quoted.
-std::string formatString(const std::string& s) {
-  const auto plainChar = [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
-           c == '/' || c == '-';
-  };
-  bool plain = !s.empty() && s.front() != '-' && !isNullWord(s);
-  for (char c : s) plain = plain && plainChar(c);
-  if (plain) return s;
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "\"";
-  for (char c : s) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20 || u == 0x7f) {
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 0xf];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 std::string formatList(std::initializer_list<double> values) {
   std::string out = "[";
@@ -341,7 +333,19 @@ Scene parseScene(std::string_view yaml, std::string_view source) {
   return scene;
 }
 
-Scene loadScene(const std::filesystem::path& path) { return parseScene(readFile(path), path.string()); }
+Scene loadScene(const std::filesystem::path& path) {
+  Scene scene = parseScene(readFile(path), path.string());
+  if (scene.map) {
+    const std::filesystem::path file = mapFile(scene, path);
+    try {
+      scene.map->cells = std::make_shared<const OccupancyMap>(loadRosMap(file));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(path.string(), "map.file", e.what());
+    }
+    validateScene(scene, path.string());  // the grid now covers the map
+  }
+  return scene;
+}
 
 std::string sceneToYaml(const Scene& scene) {
   std::string y;
@@ -409,7 +413,17 @@ std::string sceneToYaml(const Scene& scene) {
        ", two_object_threshold: " + formatNumber(scene.task.twoObjectThreshold) + "}\n";
   y += "models: " + formatString(scene.models) + "\n";
   if (scene.putDown) y += "put_down: " + formatPose(*scene.putDown) + "\n";
+  if (scene.map)
+    y += "map: {file: " + formatString(scene.map->file) +
+         ", unknown: " + (scene.map->unknown == UnknownCells::Occupied ? "occupied" : "free") + "}\n";
   return y;
+}
+
+std::filesystem::path mapFile(const Scene& scene, const std::filesystem::path& scenePath) {
+  ARPLACE_REQUIRE(scene.map.has_value(), "the scene has no map");
+  const std::filesystem::path file(scene.map->file);
+  if (file.is_absolute()) return file;
+  return scenePath.parent_path() / file;
 }
 
 std::filesystem::path modelsDirectory(const Scene& scene, const std::filesystem::path& scenePath) {

@@ -64,6 +64,33 @@ class DocumentCounter : public YAML::EventHandler {
 
 }  // namespace
 
+std::string formatString(const std::string& s) {
+  const auto plainChar = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+           c == '/' || c == '-';
+  };
+  const bool nullWord = s == "~" || s == "null" || s == "Null" || s == "NULL";
+  bool plain = !s.empty() && s.front() != '-' && !nullWord;
+  for (char c : s) plain = plain && plainChar(c);
+  if (plain) return s;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out = "\"";
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string formatNumber(double v) {
   if (std::isnan(v)) return ".nan";
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";

@@ -15,6 +15,7 @@ namespace arplace {
 SessionCounters& SessionCounters::operator+=(const SessionCounters& o) {
   objectArplaces += o.objectArplaces;
   occupancy += o.occupancy;
+  staticMap += o.staticMap;
   repeller += o.repeller;
   combined += o.combined;
   twoObject += o.twoObject;
@@ -28,7 +29,7 @@ SessionCounters& SessionCounters::operator+=(const SessionCounters& o) {
 }
 
 int SessionCounters::total() const {
-  return objectArplaces + occupancy + repeller + combined + twoObject + pairCombined + blocked + travelTime + utility +
+  return objectArplaces + occupancy + staticMap + repeller + combined + twoObject + pairCombined + blocked + travelTime + utility +
          planInputs + plans;
 }
 
@@ -73,6 +74,17 @@ bool sameOutline(const Table& a, const Table& b) {
   for (std::size_t i = 0; i < a.outline.size(); ++i)
     if (a.outline[i] != b.outline[i]) return false;
   return true;
+}
+
+bool sameMap(const std::optional<SceneMap>& a, const std::optional<SceneMap>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  if (!a) return true;
+  if (a->file != b->file || a->unknown != b->unknown || (a->cells == nullptr) != (b->cells == nullptr)) return false;
+  if (a->cells == b->cells) return true;
+  const OccupancyMap& x = *a->cells;
+  const OccupancyMap& y = *b->cells;
+  return x.width == y.width && x.height == y.height && x.resolution == y.resolution && samePose(x.origin, y.origin) &&
+         x.cells == y.cells;
 }
 
 bool sameWeights(const TaskWeights& a, const TaskWeights& b) {
@@ -207,6 +219,7 @@ struct Session::State {
 
   // ---- stages ----
   std::map<std::string, ObjectStages> objects;
+  Stage<Grid> staticMap;  // the map's occupancy grown by the robot radius (mapOccupancy): constant
   Stage<Grid> occupancy;
   ObstacleGrid obstacleGrid;
   Stage<RepellerValue> repeller;
@@ -293,16 +306,26 @@ struct Session::State {
     return s.arplace.value;
   }
 
+  // The map's occupancy on the world cells: once per session (a session keeps its map).
+  const Grid& staticMapGrid() {
+    run(staticMap, {Version{1}}, &SessionCounters::staticMap, "obstacles",
+        [&](Grid& g) { g = mapOccupancy(scene, world, catalog.robotRadius); });
+    return staticMap.value;
+  }
+
   const Grid& occupancyGrid() {
-    run(occupancy, {tables.version(), obstacles.version()}, &SessionCounters::occupancy, "obstacles", [&](Grid& g) {
-      if (!options.obstacles) {
-        g.reset(world, 0.0f);
-        return;
-      }
-      ObstacleOptions o = options.obstacleOptions;
-      o.robotRadius = catalog.robotRadius;
-      g = obstacleGrid.compute(sceneObstacleShapes(scene), world, o);
-    });
+    const Grid* map = options.obstacles && scene.map ? &staticMapGrid() : nullptr;
+    run(occupancy, {tables.version(), obstacles.version(), staticMap.version()}, &SessionCounters::occupancy,
+        "obstacles", [&](Grid& g) {
+          if (!options.obstacles) {
+            g.reset(world, 0.0f);
+            return;
+          }
+          ObstacleOptions o = options.obstacleOptions;
+          o.robotRadius = catalog.robotRadius;
+          g = obstacleGrid.compute(sceneObstacleShapes(scene), world, o);
+          if (map) addOccupancy(g, *map);
+        });
     return occupancy.value;
   }
 
@@ -355,8 +378,9 @@ struct Session::State {
   }
 
   const Grid& blockedGrid() {
-    run(blocked, {tableGeometry.version(), obstacleGeometry.version()}, &SessionCounters::blocked, "travel_time",
-        [&](Grid& g) { g = blockedCells(scene, world, catalog.robotRadius); });
+    const Grid* map = scene.map ? &staticMapGrid() : nullptr;
+    run(blocked, {tableGeometry.version(), obstacleGeometry.version(), staticMap.version()}, &SessionCounters::blocked,
+        "travel_time", [&](Grid& g) { g = blockedCells(scene, world, catalog.robotRadius, map); });
     return blocked.value;
   }
 
@@ -536,6 +560,7 @@ struct Session::State {
       s.place.invalidate();
       s.planObject.invalidate();
     }
+    staticMap.invalidate();
     occupancy.invalidate();
     repeller.invalidate();
     two.invalidate();
@@ -760,6 +785,7 @@ void checkKeptParts(const Scene& cur, const Scene& next, const ModelCatalog& cat
   if (next.samples.objectSamples != cur.samples.objectSamples || next.samples.seed != cur.samples.seed)
     throw InvalidInput(kSource, "samples", "a session keeps its sample count and seed");
   if (next.models != cur.models) throw InvalidInput(kSource, "models", "a session keeps its models");
+  if (!sameMap(cur.map, next.map)) throw InvalidInput(kSource, "map", "a session keeps its map");
   if (next.tables.size() != cur.tables.size())
     throw InvalidInput(kSource, "tables", "a session keeps its set of tables (update them with setTable)");
   for (const Table& t : next.tables)

@@ -178,10 +178,27 @@ const Grid& ObstacleGrid::compute(std::span<const ObstacleShape> shapes, const G
   return occupancy_;
 }
 
+Grid mapOccupancy(const Scene& scene, const GridGeometry& world, double robotRadius) {
+  if (!scene.map) return Grid(world, 0.0f);
+  if (!scene.map->cells)
+    throw InvalidInput(scene.source, "map",
+                       "the map '" + scene.map->file + "' is not loaded (a scene read with loadScene loads it)");
+  return growOccupancy(resampleOccupancy(*scene.map->cells, scene.map->unknown, world), robotRadius);
+}
+
+void addOccupancy(Grid& acc, const Grid& other) {
+  ARPLACE_REQUIRE(acc.geometry() == other.geometry(), "occupancy grids must have the same cells");
+  const std::span<float> a = acc.data();
+  const std::span<const float> o = other.data();
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = std::min(1.0f, a[i] + o[i]);
+}
+
 Grid obstacleProbability(const Scene& scene, const GridGeometry& world, const ObstacleOptions& options) {
   ObstacleGrid g;
   const std::vector<ObstacleShape> shapes = sceneObstacleShapes(scene);
-  return g.compute(shapes, world, options);
+  Grid occupancy = g.compute(shapes, world, options);
+  if (scene.map) addOccupancy(occupancy, mapOccupancy(scene, world, options.robotRadius));
+  return occupancy;
 }
 
 void applyObstacles(Grid& probability, const Grid& occupancy) {

@@ -52,6 +52,11 @@ Box sceneBox(const Scene& scene, double margin) {
   box.ymin -= margin;
   box.xmax += margin;
   box.ymax += margin;
+  if (scene.map && scene.map->cells) {
+    const std::array<double, 4> m = mapExtent(*scene.map->cells);
+    box.add({m[0], m[1]});
+    box.add({m[2], m[3]});
+  }
   return box;
 }
 
@@ -314,6 +319,10 @@ void validateScene(const Scene& scene, std::string_view source) {
   requireInRange(scene.task.twoObjectThreshold, 0.0, 1.0, source, "task.two_object_threshold", "");
   if (scene.models.empty()) throw InvalidInput(source, "models", "must not be empty");
   if (scene.putDown) requirePose(*scene.putDown, source, "put_down");
+  if (scene.map) {
+    if (scene.map->file.empty()) throw InvalidInput(source, "map.file", "must not be empty");
+    if (scene.map->cells) validateOccupancyMap(*scene.map->cells, scene.map->file);
+  }
 
   // The grid this scene asks for must be of a sane size.
   const Box box = sceneBox(scene, 1.2);
@@ -321,7 +330,9 @@ void validateScene(const Scene& scene, std::string_view source) {
   if (!(cells <= kMaxSceneGridCells))
     throw InvalidInput(source, scene.grid.bounds ? "grid.bounds" : "grid",
                        "the scene's grid would have about " + shortestDecimal(cells) + " cells at resolution " + shortestDecimal(res) +
-                           " m, more than " + shortestDecimal(kMaxSceneGridCells) + " (check bounds, resolution and coordinates)");
+                           " m, more than " + shortestDecimal(kMaxSceneGridCells) +
+                           (scene.map && !scene.grid.bounds ? " (the grid covers the map: give grid.bounds, or a coarser resolution)"
+                                                            : " (check bounds, resolution and coordinates)"));
 }
 
 }  // namespace arplace

@@ -334,6 +334,47 @@ void drawTables(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
   }
 }
 
+// The scene's map under the furniture: occupied cells dark grey, unknown ones light grey, the
+// occupancy of scale-mode cells as a grey between, free cells not drawn; one image of the map's
+// cells placed by its origin (yaw included) and scaled without smoothing.
+void drawMap(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
+  if (!scene.map || !scene.map->cells) return;
+  const OccupancyMap& map = *scene.map->cells;
+  if (map.width < 1 || map.height < 1 || map.cells.size() != static_cast<std::size_t>(map.width) * map.height) return;
+  SurfacePtr image(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, map.width, map.height));
+  if (cairo_surface_status(image.get()) != CAIRO_STATUS_SUCCESS) return;  // too large for Cairo: no map drawn
+  cairo_surface_flush(image.get());
+  unsigned char* data = cairo_image_surface_get_data(image.get());
+  const int stride = cairo_image_surface_get_stride(image.get());
+  for (int iy = 0; iy < map.height; ++iy) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(map.height - 1 - iy) * stride);
+    for (int ix = 0; ix < map.width; ++ix) {
+      const int v = map.at(ix, iy);
+      // premultiplied ARGB: grey g at opacity a
+      double g = 0.0, a = 0.0;
+      if (v < 0) {
+        g = 0.78, a = 0.55;
+      } else if (v > 0) {
+        g = 0.45 - 0.25 * v / 100.0, a = 0.35 + 0.65 * v / 100.0;
+      }
+      const auto c = static_cast<std::uint32_t>(std::lround(255.0 * g * a));
+      row[ix] = (static_cast<std::uint32_t>(std::lround(255.0 * a)) << 24) | (c << 16) | (c << 8) | c;
+    }
+  }
+  cairo_surface_mark_dirty(image.get());
+  cairo_save(cr);
+  // Map pixel (u, v) from its top-left corner to world: origin + R(yaw) (u r, (height - v) r).
+  const Vector2 topLeft = map.origin.transformPoint(Vector2(0.0, map.height * map.resolution));
+  const Vector2 q = layout.toPixel(topLeft);
+  cairo_translate(cr, q.x(), q.y());
+  cairo_rotate(cr, -map.origin.yaw);  // the picture's y axis points down
+  cairo_scale(cr, map.resolution * layout.pixelsPerMetre, map.resolution * layout.pixelsPerMetre);
+  cairo_set_source_surface(cr, image.get(), 0.0, 0.0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_paint(cr);
+  cairo_restore(cr);
+}
+
 void drawObstacles(cairo_t* cr, const PictureLayout& layout, const Scene& scene) {
   for (const Obstacle& ob : scene.obstacles) {
     if (!ob.pose.isFinite() || !std::isfinite(ob.length) || !std::isfinite(ob.width)) continue;
@@ -678,6 +719,7 @@ std::string renderGridPng(const Grid& grid, ColorScale scale, const Overlay& ove
   cairo_clip(cr);
   if (scale == ColorScale::Probability) drawIsobars(cr, layout, grid, overlay.isobars);
   if (overlay.scene != nullptr) {
+    drawMap(cr, layout, *overlay.scene);
     drawTables(cr, layout, *overlay.scene);
     drawObstacles(cr, layout, *overlay.scene);
   }

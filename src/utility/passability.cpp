@@ -3,6 +3,7 @@
 #include "arplace/base/error.hpp"
 #include "arplace/base/text.hpp"
 #include "arplace/geometry/polygon.hpp"
+#include "arplace/place/obstacles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -76,7 +77,7 @@ void markGrownPolygon(Grid& mask, std::span<const Vector2> polygon, double radiu
   }
 }
 
-Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robotRadius) {
+Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robotRadius, const Grid* map) {
   // The catalog's robot_radius reaches the engine here first; its parser (io/catalog_yaml.cpp)
   // checks only > 0, so the range is an input error, not a broken precondition.
   if (!(robotRadius >= 0.0 && robotRadius <= kMaxRobotRadius))
@@ -109,6 +110,15 @@ Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robot
                            "vertices; this outline " + shortestDecimal(largest) + "), more than the limit of " +
                            shortestDecimal(kMaxPassabilityWork));
   Grid mask(geometry, 0.0f);
+  if (scene.map) {
+    const Grid computed = map ? Grid() : mapOccupancy(scene, geometry, robotRadius);
+    const Grid& occupancy = map ? *map : computed;
+    ARPLACE_REQUIRE(occupancy.geometry() == geometry, "the map's occupancy must be on the mask's cells");
+    const std::span<const float> o = occupancy.data();
+    const std::span<float> m = mask.data();
+    for (std::size_t i = 0; i < m.size(); ++i)
+      if (o[i] >= 1.0f) m[i] = 1.0f;
+  }
   for (const auto& [field, outline] : outlines) markGrownPolygon(mask, outline, robotRadius);
   return mask;
 }

@@ -1,13 +1,16 @@
 #pragma once
 /// @file ros_map.hpp
 /// ROS map_server maps (docs/maps.md, docs/design.md §10): the YAML file and its PGM or PNG
-/// image, read by the rules ROS 1 map_server and Nav2's nav2_map_server share.
+/// image, read by the rules ROS 1 map_server and Nav2's nav2_map_server share; and any grid of
+/// ARPlace written as such a map (saveRosMap), for a map server, RViz or Foxglove.
 
 #include "arplace/geometry/pose.hpp"
+#include "arplace/grid/grid.hpp"
 #include "arplace/grid/occupancy_map.hpp"
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -86,5 +89,34 @@ OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml);
 /// Reads the map YAML at `path` and its image (PGM or PNG, parseMapImage).
 /// @throws InvalidInput naming the YAML or the image file and the field or the problem
 OccupancyMap loadRosMap(const std::filesystem::path& path);
+
+/// How the values of a grid become the grey levels of a map image: `lo` black (0), `hi` white
+/// (255), linear between; `what` names the values in the YAML's comment ("probability of
+/// success", "utility [s]").
+struct GreyScale {
+  double lo = 0.0;
+  double hi = 1.0;
+  std::string what = "probability of success";
+};
+
+/// The scale of a grid's finite values, min to max (max = min + 1 when they are equal, 0 to 1
+/// when there are none).
+GreyScale finiteRange(const Grid& grid, std::string what);
+
+/// The grey level of `value`: round(255 (value - lo) / (hi - lo)) clamped to 0..255; NaN and -inf
+/// are 0, +inf 255.
+std::uint8_t greyLevel(double value, const GreyScale& scale);
+
+/// Writes `grid` as a map_server map: the YAML at `yamlPath` and beside it its image, the path
+/// with the extension replaced by ".pgm" (`image:` holds its file name only). The image is an
+/// 8-bit raw PGM, row 0 the grid's top row, grey = greyLevel(value); the YAML says `mode: scale`,
+/// `negate: 0`, `occupied_thresh: 1`, `free_thresh: 0`, so that map_server and Nav2 load the grey g
+/// as occupancy rint(100 (1 - g / 255)) (a probability of success p as 100 (1 - p) within 1; and
+/// white, p = 1, as free), `origin` the grid's lower-left corner to the nanometre with yaw 0, `resolution` the
+/// grid's; a comment line states `scale`. Keys in Nav2's order. Each file is written atomically
+/// (io/atomic_file.hpp), the image first.
+/// @throws InvalidInput naming the file that cannot be written, or `yamlPath` when it is `-` or
+///         ends in ".pgm" (the image would replace it)
+void saveRosMap(const Grid& grid, const std::filesystem::path& yamlPath, const GreyScale& scale = {});
 
 }  // namespace arplace::io

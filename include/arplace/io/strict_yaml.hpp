@@ -28,6 +28,11 @@ namespace arplace::io::yaml {
 /// (0.0004, not 4e-04), exponents beyond; the YAML spellings .nan, .inf and -.inf.
 std::string formatNumber(double v);
 
+/// A YAML scalar that reads back to exactly `s` as a string: plain when that is safe (letters,
+/// digits, _ . / - and not a null word or a leading -), else double-quoted with \\, \" and \xNN
+/// escapes.
+std::string formatString(const std::string& s);
+
 enum class NumberParse { Ok, NotANumber, OutOfRange };
 
 /// Parses a YAML 1.2 core-schema number: decimal with optional sign and exponent, or .inf / .nan

@@ -98,6 +98,7 @@ struct SessionOptions {
 struct SessionCounters {
   int objectArplaces = 0;  ///< computeObjectArplace calls (one per object)
   int occupancy = 0;       ///< obstacle grids p_O
+  int staticMap = 0;       ///< the map's grown occupancy (once per session with a map)
   int repeller = 0;        ///< repeller grids
   int combined = 0;        ///< per-object combined grids p_S * (1 - p_O) * p_R
   int twoObject = 0;       ///< combineTwoObjects calls

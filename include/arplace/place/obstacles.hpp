@@ -14,7 +14,8 @@
 /// pose distribution, computed exactly with the Gaussian kernel of grid/convolve.hpp (cell masses,
 /// truncated at `truncateSigmas`). This replaces the dissertation's sampling of 100-1000 poses. The
 /// yaw of an obstacle is taken as certain. Occupancies of overlapping shapes are added and capped at
-/// 1 (5.5.1).
+/// 1 (5.5.1). A scene's map (scene.map) adds its occupied cells as certain obstacles, grown by the
+/// same radius (mapOccupancy).
 
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/grid/convolve.hpp"
@@ -89,8 +90,21 @@ class ObstacleGrid {
   Kernel kernel_;
 };
 
-/// One-shot p_O of a scene's tables and obstacles on `world`.
-/// @throws InvalidInput as ObstacleGrid::compute
+/// The occupancy of the scene's map on `world`, grown by `robotRadius` [m] like furniture:
+/// growOccupancy(resampleOccupancy(map, map.unknown, world), robotRadius) (grid/occupancy_map.hpp).
+/// Its cells are certain: 1 where an occupied map cell (or an unknown one counted as occupied) lies
+/// closer than the radius, value / 100 for scale-mode cells between the thresholds. All 0 when
+/// the scene has no map.
+/// @throws InvalidInput (scene.source, "map") when the scene names a map whose cells are not
+///         loaded (a scene from io::parseScene rather than io::loadScene)
+Grid mapOccupancy(const Scene& scene, const GridGeometry& world, double robotRadius);
+
+/// acc = min(1, acc + other) per cell: occupancies of overlapping obstacles add (5.5.1).
+/// @throws PreconditionError if the geometries differ
+void addOccupancy(Grid& acc, const Grid& other);
+
+/// One-shot p_O of a scene's tables, obstacles and map (mapOccupancy) on `world`.
+/// @throws InvalidInput as ObstacleGrid::compute and mapOccupancy
 Grid obstacleProbability(const Scene& scene, const GridGeometry& world, const ObstacleOptions& options);
 
 /// p = p_S * (1 - p_O) per cell (eq. 5.2). @throws PreconditionError if the geometries differ.

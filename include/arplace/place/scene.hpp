@@ -8,10 +8,12 @@
 #include "arplace/geometry/pose.hpp"
 #include "arplace/geometry/table.hpp"
 #include "arplace/grid/grid.hpp"
+#include "arplace/grid/occupancy_map.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -80,6 +82,16 @@ struct SamplingSpec {
   std::uint64_t seed = 1;
 };
 
+/// The static map a scene stands on (docs/design.md §10, scene field `map`): a ROS map_server map
+/// whose occupied cells are certain obstacles of the base and block travel.
+struct SceneMap {
+  std::string file;  ///< as written in the scene (relative to the scene file's directory)
+  UnknownCells unknown = UnknownCells::Occupied;
+  /// The map's cells: io::loadScene reads them (parseScene reads no files and leaves this empty;
+  /// a query then refuses the scene). Shared, so that copies of a scene share one map.
+  std::shared_ptr<const OccupancyMap> cells;
+};
+
 struct Scene {
   int version = 1;
   GridSpec grid;
@@ -92,6 +104,7 @@ struct Scene {
   TaskWeights task;
   std::string models = "../models";  ///< model directory as written in the file (relative to it)
   std::optional<Pose2> putDown;    ///< e.g. a dishwasher, for plans
+  std::optional<SceneMap> map;     ///< the building's map, when the scene has one
   /// Where the scene came from (its file, as parseScene's source): errors found while answering
   /// a query name it.
   std::string source = "scene";
@@ -102,7 +115,8 @@ struct Scene {
 };
 
 /// The world grid of a scene: `grid.bounds` when given, else the bounding box of the tables, the
-/// obstacles and the robot grown by `margin` [m] on every side.
+/// obstacles and the robot grown by `margin` [m] on every side, and of the map's cells (mapExtent)
+/// when the map is loaded.
 GridGeometry sceneGridGeometry(const Scene& scene, double margin = 1.2);
 
 /// Largest grid (width * height cells) that validateScene accepts for sceneGridGeometry(scene).
@@ -144,8 +158,9 @@ struct SceneLimits {
 /// numbers, version 1, bounds with xmin < xmax and ymin < ymax, particle weights >= 0 with a
 /// positive sum (and then a zero covariance), table outlines simple and counter-clockwise, heights
 /// and sizes > 0, each object's position inside its table's outline, distinct arms, non-negative
-/// task weights, a non-empty `models`, every number and count within SceneLimits and a grid of at
-/// most kMaxSceneGridCells cells.
+/// task weights, a non-empty `models`, a map with a non-empty `file` whose cells, when loaded,
+/// pass validateOccupancyMap, every number and count within SceneLimits and a grid of at most
+/// kMaxSceneGridCells cells.
 /// @throws InvalidInput naming `source` and the field, e.g.
 ///         "scene.yaml: objects[1].on: unknown table 'counter'"
 void validateScene(const Scene& scene, std::string_view source);

@@ -31,10 +31,14 @@ inline constexpr double kMaxRobotRadius = 5.0;
 inline constexpr double kMaxPassabilityWork = 1.0e9;
 
 /// The passability mask of a scene on `geometry`: 1 = blocked (a table or obstacle grown by
-/// `robotRadius` [m] covers the cell's centre), 0 = free.
+/// `robotRadius` [m] covers the cell's centre, or the scene's map is certainly occupied there:
+/// mapOccupancy of place/obstacles.hpp is 1), 0 = free. Map cells of scale mode between the
+/// thresholds lower the probability of success but do not block, as only 100 is lethal in Nav2's
+/// static costmap layer. `map`, when given, is mapOccupancy(scene, geometry, robotRadius) computed
+/// before (a session keeps it); else it is computed here when the scene has a map.
 /// @throws InvalidInput (source "catalog", field "robot_radius") for a radius outside
 ///         [0, kMaxRobotRadius]; (source scene.source, field "tables[i]" or "obstacles[i]" of the
-///         largest contributor) for work above kMaxPassabilityWork
-Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robotRadius);
+///         largest contributor) for work above kMaxPassabilityWork; as mapOccupancy
+Grid blockedCells(const Scene& scene, const GridGeometry& geometry, double robotRadius, const Grid* map = nullptr);
 
 }  // namespace arplace

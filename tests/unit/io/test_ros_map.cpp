@@ -4,6 +4,7 @@
 #include "arplace/io/ros_map.hpp"
 
 #include "arplace/base/error.hpp"
+#include "arplace/io/atomic_file.hpp"
 #include "support/errors.hpp"
 #include "support/png_bytes.hpp"
 #include "support/run_cli.hpp"
@@ -11,7 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <string>
 
 namespace arplace::io {
@@ -296,6 +299,73 @@ TEST(Png, MalformedAndOversizedFilesAreRefusedNamingTheFile) {
     const std::string message = messageOf([&] { parsePng(c.bytes, "x.png"); });
     EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message << "\nexpected: " << c.expected;
   }
+}
+
+// ---- writing ----
+
+TEST(RosMapWriter, AProbabilityGridRoundTripsWithinOneGreyLevel) {
+  const fs::path dir = arplace::test::freshTestDir("arplace_ros_map_out");
+  GridGeometry g;
+  g.origin = Vector2(-1.25, 0.5);
+  g.resolution = 0.05;
+  g.width = 7;
+  g.height = 5;
+  Grid p(g);
+  for (int iy = 0; iy < g.height; ++iy)
+    for (int ix = 0; ix < g.width; ++ix) p.at(ix, iy) = static_cast<float>((ix * 5 + iy * 3) % 11) / 10.0f;
+  p.at(0, 4) = 1.0f;  // top-left: the image's first pixel, white
+  saveRosMap(p, dir / "arplace.yaml");
+  const std::string yaml = arplace::io::readFile(dir / "arplace.yaml");
+  EXPECT_NE(yaml.find("image: arplace.pgm\nmode: scale\nresolution: 0.05\norigin: [-1.25, 0.5, 0]\nnegate: 0\n"
+                      "occupied_thresh: 1\nfree_thresh: 0\n"),
+            std::string::npos)
+      << yaml;
+  const GreyImage image = parsePgm(arplace::io::readFile(dir / "arplace.pgm"), "arplace.pgm");
+  EXPECT_EQ(image.samples.front(), 255u);
+  const OccupancyMap m = loadRosMap(dir / "arplace.yaml");
+  ASSERT_EQ(m.width, g.width);
+  ASSERT_EQ(m.height, g.height);
+  EXPECT_EQ(m.resolution, 0.05);
+  EXPECT_EQ(m.origin.x, -1.25);
+  EXPECT_EQ(m.origin.y, 0.5);
+  for (int iy = 0; iy < g.height; ++iy) {
+    for (int ix = 0; ix < g.width; ++ix) {
+      // The grey of the pixel, and the occupancy map_server makes of it: 100 (1 - p) within one
+      // grey level (100 / 255) and the rounding to an integer.
+      const double grey = image.samples[static_cast<std::size_t>(g.height - 1 - iy) * g.width + ix] / 255.0;
+      EXPECT_LE(std::abs(grey - p.at(ix, iy)), 0.5 / 255.0 + 1e-7);
+      EXPECT_LE(std::abs(m.at(ix, iy) - 100.0 * (1.0 - p.at(ix, iy))), 0.5 + 50.0 / 255.0 + 1e-6);
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RosMapWriter, ScalesNonFiniteValuesAndRefusesPathsItCannotWrite) {
+  GridGeometry g;
+  g.width = 5;
+  g.height = 1;
+  Grid u(g);
+  const float inf = std::numeric_limits<float>::infinity();
+  u.at(0, 0) = -inf;
+  u.at(1, 0) = -2.0f;
+  u.at(2, 0) = 8.0f;
+  u.at(3, 0) = inf;
+  u.at(4, 0) = std::numeric_limits<float>::quiet_NaN();
+  const GreyScale range = finiteRange(u, "utility [s]");
+  EXPECT_EQ(range.lo, -2.0);
+  EXPECT_EQ(range.hi, 8.0);
+  EXPECT_EQ(greyLevel(-inf, range), 0);
+  EXPECT_EQ(greyLevel(3.0, range), 128);  // 127.5 rounds up
+  EXPECT_EQ(greyLevel(8.0, range), 255);
+  EXPECT_EQ(greyLevel(inf, range), 255);
+  EXPECT_EQ(greyLevel(std::nan(""), range), 0);
+  Grid constant(g, 4.0f);
+  EXPECT_EQ(finiteRange(constant, "x").hi, 5.0);
+  EXPECT_NE(messageOf([&] { saveRosMap(u, "-", range); }).find("cannot go to standard output"), std::string::npos);
+  EXPECT_NE(messageOf([&] { saveRosMap(u, "map.pgm", range); }).find("map.pgm: the map's YAML cannot end in .pgm"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] { saveRosMap(u, "/nonexistent-dir/m.yaml", range); }).find("/nonexistent-dir/m.pgm: cannot write"),
+            std::string::npos);
 }
 
 TEST(RosMapFiles, LoadsAMapAndItsImageAndNamesTheFileThatFails) {

@@ -502,7 +502,16 @@ INSTANTIATE_TEST_SUITE_P(
         Mutation{"models: ../models", "models: \"../mo\\0dels\"", "models", "the path contains a NUL byte"},
         // put_down
         Mutation{"put_down: [5.0, 0.8, -1.5708]", "put_down: [5.0, 0.8]", "put_down", "expected [x, y, yaw]"},
-        Mutation{"put_down: [5.0, 0.8, -1.5708]", "put_down: [5.0, 0.8, x]", "put_down[2]", "expected a number"}));
+        Mutation{"put_down: [5.0, 0.8, -1.5708]", "put_down: [5.0, 0.8, x]", "put_down[2]", "expected a number"},
+        // map
+        Mutation{"models: ../models", "models: ../models\nmap: office.yaml", "map",
+                 "expected {file: <map_server YAML>, unknown: occupied | free}, got 'office.yaml'"},
+        Mutation{"models: ../models", "models: ../models\nmap: {unknown: free}", "map.file", "missing field"},
+        Mutation{"models: ../models", "models: ../models\nmap: {file: \"\"}", "map.file", "must not be empty"},
+        Mutation{"models: ../models", "models: ../models\nmap: {file: o.yaml, unknown: maybe}", "map.unknown",
+                 "expected occupied or free, got 'maybe'"},
+        Mutation{"models: ../models", "models: ../models\nmap: {file: o.yaml, negate: 1}", "map.negate",
+                 "unknown field"}));
 
 TEST(SceneYaml, FieldErrorsCarryTheLine) {
   const std::string msg = sceneErrorOf(mutate(kValid, "  pose: [4.5, 3.9, -1.5708]", "  pose: [4.5, 3.9, up]"));
@@ -696,6 +705,48 @@ TEST(SceneYaml, LoadSceneNamesTheFile) {
     EXPECT_EQ(std::string(e.what()), file.string() + ": objects[0].on: unknown table 'counter'");
   }
   EXPECT_THROW(loadScene(dir / "missing.scene.yaml"), InvalidInput);
+  std::filesystem::remove_all(dir);
+}
+
+// A scene on a map: parseScene keeps the file name, loadScene reads the map beside the scene, the
+// map's own errors come with the scene's field, and the field survives sceneToYaml.
+TEST(SceneYaml, AMapIsReadRelativeToTheSceneByLoadSceneOnly) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "arplace_test_scene_map";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "maps");
+  const std::string text = kValid + "map: {file: maps/office.yaml}\n";
+  const Scene parsed = parseScene(text, "scene.yaml");
+  ASSERT_TRUE(parsed.map.has_value());
+  EXPECT_EQ(parsed.map->file, "maps/office.yaml");
+  EXPECT_EQ(parsed.map->unknown, UnknownCells::Occupied);  // the default
+  EXPECT_EQ(parsed.map->cells, nullptr);
+  EXPECT_EQ(parseScene(kValid + "map: {file: o.yaml, unknown: free}\n", "scene.yaml").map->unknown, UnknownCells::Free);
+  const std::string again = sceneToYaml(parsed);
+  EXPECT_NE(again.find("map: {file: maps/office.yaml, unknown: occupied}"), std::string::npos) << again;
+  EXPECT_EQ(sceneToYaml(parseScene(again, "again.yaml")), again);
+
+  std::ofstream(dir / "kitchen.scene.yaml") << text;
+  // Without the map: the scene's field, then the map file's own message.
+  const std::string missing = [&] {
+    try {
+      loadScene(dir / "kitchen.scene.yaml");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  }();
+  EXPECT_EQ(missing.rfind((dir / "kitchen.scene.yaml").string() + ": map.file: " + (dir / "maps/office.yaml").string() +
+                              ": cannot read", 0),
+            0u)
+      << missing;
+  std::ofstream(dir / "maps/office.yaml") << "image: office.pgm\nresolution: 0.1\norigin: [-1, -1, 0]\nnegate: 0\n"
+                                             "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(dir / "maps/office.pgm", std::ios::binary) << std::string("P5 3 2 255\n\x00\xfe\xfe\xfe\xfe\xcd", 17);
+  const Scene loaded = loadScene(dir / "kitchen.scene.yaml");
+  ASSERT_NE(loaded.map->cells, nullptr);
+  EXPECT_EQ(loaded.map->cells->width, 3);
+  EXPECT_EQ(loaded.map->cells->at(0, 1), 100);  // the image's top-left pixel
+  EXPECT_EQ(loaded.map->cells->at(2, 0), OccupancyMap::kUnknownCell);
   std::filesystem::remove_all(dir);
 }
 

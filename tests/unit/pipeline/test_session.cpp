@@ -9,6 +9,7 @@
 #include "arplace/pipeline/report.hpp"
 #include "arplace/utility/passability.hpp"
 #include "arplace/utility/plans.hpp"
+#include "support/errors.hpp"
 #include "support/worlds.hpp"
 
 #include <gtest/gtest.h>
@@ -160,6 +161,65 @@ void expectEqualsFullRecomputation(Session& session) {
 }
 
 SessionOptions optionsFor(const Scene&) { return SessionOptions{}; }
+
+// A building's map under the case-study kitchen: a wall with a door between the robot and the
+// table, and unknown space beyond x = 5.2 m.
+Scene caseStudyOnAMap() {
+  Scene s = caseStudy();
+  auto map = std::make_shared<OccupancyMap>();
+  map->width = 90;  // 4.5 m x 4.5 m at 5 cm from (1.2, 0.0)
+  map->height = 90;
+  map->resolution = 0.05;
+  map->origin = Pose2{1.2, 0.0, 0.0};
+  map->cells.assign(90 * 90, 0);
+  for (int iy = 0; iy < 90; ++iy) {
+    for (int ix = 0; ix < 90; ++ix) {
+      const double x = 1.2 + (ix + 0.5) * 0.05, y = (iy + 0.5) * 0.05;
+      std::int8_t& v = map->cells[static_cast<std::size_t>(iy) * 90 + static_cast<std::size_t>(ix)];
+      if (y > 2.6 && y < 2.7 && !(x > 3.6 && x < 4.6)) v = 100;  // the wall, its door at x 3.6..4.6
+      if (x > 5.2) v = OccupancyMap::kUnknownCell;
+    }
+  }
+  s.map = SceneMap{"maps/kitchen.yaml", UnknownCells::Occupied, map};
+  return s;
+}
+
+TEST(SessionOnAMap, TheMapIsComputedOnceAndEveryStageEqualsItsFullRecomputation) {
+  Session session(caseStudyOnAMap(), test::syntheticCatalog());
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().staticMap, 1);
+  expectEqualsFullRecomputation(session);
+  // The wall is an obstacle of certainty 1 and blocks travel, the door does not.
+  const GridGeometry& world = session.world();
+  const Index2 wall = *world.cellOf(Vector2(2.0, 2.65));
+  const Index2 door = *world.cellOf(Vector2(4.1, 2.65));
+  EXPECT_EQ(session.occupancy().at(wall.x(), wall.y()), 1.0f);
+  EXPECT_EQ(session.blocked().at(wall.x(), wall.y()), 1.0f);
+  EXPECT_EQ(session.occupancy().at(door.x(), door.y()), 0.0f);
+  EXPECT_EQ(session.blocked().at(door.x(), door.y()), 0.0f);
+  const Index2 unknown = *world.cellOf(Vector2(5.3, 1.0));
+  EXPECT_EQ(session.blocked().at(unknown.x(), unknown.y()), 1.0f);
+
+  session.moveRobot(Pose2{4.0, 3.6, -kPi / 2});
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().staticMap, 0);
+  EXPECT_EQ(session.lastRecomputed().blocked, 0);
+  expectEqualsFullRecomputation(session);
+  Scene other = session.scene();
+  other.map->unknown = UnknownCells::Free;
+  EXPECT_NE(test::messageOf([&] { session.applyScene(other); }).find("session: map: a session keeps its map"),
+            std::string::npos);
+}
+
+TEST(SessionOnAMap, WithoutItsCellsTheSceneIsRefusedNamingTheMap) {
+  Scene s = caseStudyOnAMap();
+  s.map->cells.reset();
+  s.source = "kitchen.scene.yaml";
+  Session session(s, test::syntheticCatalog());
+  EXPECT_NE(test::messageOf([&] { session.result(); })
+                .find("kitchen.scene.yaml: map: the map 'maps/kitchen.yaml' is not loaded"),
+            std::string::npos);
+}
 
 class SessionTest : public ::testing::Test {
  protected:
