@@ -20,3 +20,7 @@ install(TARGETS arplace_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(arplace_make_synthetic_models ${PROJECT_SOURCE_DIR}/tools/make_synthetic_models.cpp)
 target_link_libraries(arplace_make_synthetic_models PRIVATE arplace::arplace arplace::io arplace_test_support)
 arplace_target_flags(arplace_make_synthetic_models)
+# Regenerates the shipped office map (scenes/maps/office.*) of the scale benchmark.
+add_executable(arplace_make_office_map ${PROJECT_SOURCE_DIR}/tools/make_office_map.cpp)
+target_link_libraries(arplace_make_office_map PRIVATE arplace::arplace arplace::io arplace_test_support)
+arplace_target_flags(arplace_make_office_map)

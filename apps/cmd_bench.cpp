@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -16,6 +17,9 @@
 
 namespace arplace::cli {
 namespace {
+
+// The office cases take about a second per step: at most this many runs each.
+constexpr int kMaxOfficeRuns = 10;
 
 struct BenchArgs {
   std::string json;
@@ -37,12 +41,14 @@ void printTable(const BenchArgs& args, const std::vector<BenchmarkRow>& rows, co
                 shippedSide.c_str());
   if (!sessionModels.empty())
     std::printf("case_study_step, session_*: the chapter-7 kitchen (two objects, two types, two arms, four edges,\n"
-                "obstacles, travel time, plans A-E) on %s; session_* are incremental updates\n",
-                sessionModels.c_str());
-  std::printf("%-24s %-12s %8s %12s %12s %12s %14s %10s %14s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
+                "obstacles, travel time, plans A-E) on %s; session_* are incremental updates;\n"
+                "office_*: the same in a 50 m x 50 m office on its map (at most %d runs); grid size and session\n"
+                "memory below the table\n",
+                sessionModels.c_str(), kMaxOfficeRuns);
+  std::printf("%-28s %-12s %8s %12s %12s %12s %14s %10s %14s\n", "case", "step", "cell [m]", "median [ms]", "p10 [ms]",
               "p90 [ms]", "naive med [ms]", "speed-up", "dissert. [ms]");
   for (const BenchmarkRow& r : rows) {
-    std::printf("%-24s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution, r.medianMs,
+    std::printf("%-28s %-12s %8.3f %12.4f %12.4f %12.4f", r.caseName.c_str(), r.step.c_str(), r.resolution, r.medianMs,
                 r.p10Ms, r.p90Ms);
     if (r.naiveMedianMs)
       std::printf(" %14.3f %9.0fx", *r.naiveMedianMs, *r.speedupVsNaive);
@@ -51,6 +57,14 @@ void printTable(const BenchArgs& args, const std::vector<BenchmarkRow>& rows, co
     if (r.dissertationMs) std::printf(" %14.2f", *r.dissertationMs);
     std::printf("\n");
   }
+  bool sized = false;
+  for (const BenchmarkRow& r : rows)
+    if (r.cells && r.step == "overall") {
+      if (!sized) std::printf("world grids and session memory:\n");
+      sized = true;
+      std::printf("  %-26s %6.1f m x %6.1f m, %9zu cells, session %7.1f MB\n", r.caseName.c_str(), *r.widthM,
+                  *r.heightM, *r.cells, r.sessionMemoryMb.value_or(0.0));
+    }
   std::printf("dissertation figures:\n");
   std::string last;
   for (const BenchmarkRow& r : rows)
@@ -75,15 +89,22 @@ nlohmann::json rowsJson(const std::vector<BenchmarkRow>& rows) {
       row["dissertation_ms"] = *r.dissertationMs;
       row["dissertation_note"] = r.dissertationNote;
     }
+    if (r.cells) {
+      row["width_m"] = *r.widthM;
+      row["height_m"] = *r.heightM;
+      row["cells"] = *r.cells;
+    }
+    if (r.sessionMemoryMb) row["session_memory_mb"] = *r.sessionMemoryMb;
     out["rows"].push_back(row);
   }
   return out;
 }
 
 int runBench(const BenchArgs& args) {
-  if (args.cases != "all" && args.cases != "single_edge" && args.cases != "refinements" && args.cases != "session")
+  if (args.cases != "all" && args.cases != "single_edge" && args.cases != "refinements" && args.cases != "session" &&
+      args.cases != "office")
     throw InvalidInput("arplace bench", "--cases",
-                       "expected all, single_edge, refinements or session, got '" + args.cases + "'");
+                       "expected all, single_edge, refinements, session or office, got '" + args.cases + "'");
   const bool toStdout = checkOutputOptions({{"--json", args.json}});
   std::vector<BenchmarkRow> rows;
   std::string shippedSide;
@@ -104,7 +125,9 @@ int runBench(const BenchArgs& args) {
     rows.insert(rows.end(), more.begin(), more.end());
   }
   std::string sessionModels;
-  if (args.cases == "all" || args.cases == "session") {
+  const bool session = args.cases == "all" || args.cases == "session";
+  const bool office = args.cases == "all" || args.cases == "office";
+  if (session || office) {
     // The case study on the shipped models when they are there, else the in-code synthetic ones.
     ModelCatalog catalog;
     if (std::filesystem::exists(std::filesystem::path(args.models) / "catalog.yaml")) {
@@ -114,8 +137,14 @@ int runBench(const BenchArgs& args) {
       catalog = makeBenchCatalog();
       sessionModels = "the in-code synthetic models (no " + args.models + "/catalog.yaml)";
     }
-    const std::vector<BenchmarkRow> more = runSessionBenchmark(catalog, args.runs);
-    rows.insert(rows.end(), more.begin(), more.end());
+    if (session) {
+      const std::vector<BenchmarkRow> more = runSessionBenchmark(catalog, args.runs);
+      rows.insert(rows.end(), more.begin(), more.end());
+    }
+    if (office) {
+      const std::vector<BenchmarkRow> more = runOfficeBenchmark(catalog, std::min(args.runs, kMaxOfficeRuns));
+      rows.insert(rows.end(), more.begin(), more.end());
+    }
   }
   if (!toStdout) printTable(args, rows, shippedSide, sessionModels);
   if (!args.json.empty()) io::writeFileAtomically(args.json, rowsJson(rows).dump(2) + "\n");
@@ -132,7 +161,8 @@ Runner addBenchCommand(CLI::App& app) {
   sub->add_option("--samples", args->samples, "object samples of the single-edge case (default 100)")
       ->check(CLI::Range(1, 100000));
   sub->add_option("--cases", args->cases,
-                  "all (default), single_edge (Fig. 4.12), refinements or session (the chapter-7 case study)");
+                  "all (default), single_edge (Fig. 4.12), refinements, session (the chapter-7 case study) or office "
+                  "(the case study in a 50 m x 50 m office, at most 10 runs)");
   sub->add_option("--models", args->models, "model directory of the session cases (default models)");
   return [args] { return runBench(*args); };
 }

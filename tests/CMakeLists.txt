@@ -5,8 +5,10 @@ include(GoogleTest)
 # tests that cannot run instrumented (ARPLACE_SANITIZE) build into a second one:
 #  - the kinematics of the capability map: Debian's Orocos KDL is not instrumented and frees Eigen
 #    buffers that instrumented code allocated (ASan reports a bad free inside KDL's JacobiSVD);
-#  - the allocation counter (tests/alloc): it replaces operator new, as ASan does.
-set(ARPLACE_UNINSTRUMENTED_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/sim/test_capability_map.cpp)
+#  - the allocation counter (tests/alloc): it replaces operator new, as ASan does;
+#  - the office benchmark: a second per step in the release build, minutes instrumented.
+set(ARPLACE_UNINSTRUMENTED_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/sim/test_capability_map.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/unit/fixtures/test_office_benchmark.cpp)
 file(GLOB_RECURSE ARPLACE_TEST_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 list(REMOVE_ITEM ARPLACE_TEST_SOURCES ${ARPLACE_UNINSTRUMENTED_TESTS})
 

@@ -238,39 +238,82 @@ std::uint8_t greyLevel(double value, const GreyScale& scale) {
   return static_cast<std::uint8_t>(std::clamp(std::isfinite(g) ? g : (g > 0.0 ? 255.0 : 0.0), 0.0, 255.0));
 }
 
-void saveRosMap(const Grid& grid, const std::filesystem::path& yamlPath, const GreyScale& scale) {
+namespace {
+
+// The image beside a map's YAML: the extension replaced by ".pgm".
+std::filesystem::path imageBeside(const std::filesystem::path& yamlPath) {
   if (yamlPath == kStdoutPath)
     throw InvalidInput(yamlPath.string(), "", "a map is two files (YAML and PGM), it cannot go to standard output");
   std::filesystem::path image = yamlPath;
   image.replace_extension(".pgm");
   if (image == yamlPath)
     throw InvalidInput(yamlPath.string(), "", "the map's YAML cannot end in .pgm: its image would replace it");
+  return image;
+}
+
+// An 8-bit raw PGM of width x height pixels, `grey(ix, iy)` for cell (ix, iy); row 0 of the image
+// is the top row (iy = height - 1).
+template <class F>
+std::string rawPgm(int width, int height, const std::string& comment, F&& grey) {
+  std::string pgm = "P5\n# CREATOR: arplace (" + comment + ")\n" + std::to_string(width) + " " +
+                    std::to_string(height) + "\n255\n";
+  const std::size_t header = pgm.size();
+  pgm.resize(header + static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  for (int row = 0; row < height; ++row) {
+    const int iy = height - 1 - row;
+    for (int ix = 0; ix < width; ++ix)
+      pgm[header + static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(ix)] =
+          static_cast<char>(grey(ix, iy));
+  }
+  return pgm;
+}
+
+// To the nanometre: the lattice's i * r (0.8500000000000001) reads as 0.85.
+std::string nanometres(double v) { return yaml::formatNumber(std::round(v * 1e9) / 1e9 + 0.0); }
+
+}  // namespace
+
+void saveRosMap(const Grid& grid, const std::filesystem::path& yamlPath, const GreyScale& scale) {
+  const std::filesystem::path image = imageBeside(yamlPath);
   ARPLACE_REQUIRE(grid.width() > 0 && grid.height() > 0, "a map needs at least one cell");
   ARPLACE_REQUIRE(std::isfinite(scale.lo) && std::isfinite(scale.hi) && scale.lo < scale.hi,
                   "grey scale must be finite with lo < hi");
   const GridGeometry& g = grid.geometry();
-  std::string pgm = "P5\n# CREATOR: arplace (" + scale.what + ")\n" + std::to_string(g.width) + " " +
-                    std::to_string(g.height) + "\n255\n";
-  const std::size_t header = pgm.size();
-  pgm.resize(header + g.cellCount());
-  for (int row = 0; row < g.height; ++row) {
-    const int iy = g.height - 1 - row;  // the image's top row is the grid's last
-    for (int ix = 0; ix < g.width; ++ix)
-      pgm[header + static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width) + static_cast<std::size_t>(ix)] =
-          static_cast<char>(greyLevel(grid.at(ix, iy), scale));
-  }
+  const std::string pgm =
+      rawPgm(g.width, g.height, scale.what, [&](int ix, int iy) { return greyLevel(grid.at(ix, iy), scale); });
   std::string yaml = "# ARPlace: " + scale.what + ", grey 0 (black) = " + yaml::formatNumber(scale.lo) +
                      " .. 255 (white) = " + yaml::formatNumber(scale.hi) +
                      " linearly; occupancy as loaded = rint(100 (1 - grey / 255))\n";
   yaml += "image: " + yaml::formatString(image.filename().string()) + "\n";
   yaml += "mode: scale\n";
   yaml += "resolution: " + yaml::formatNumber(g.resolution) + "\n";
-  // To the nanometre: the lattice's i * r (0.8500000000000001) reads as 0.85.
-  const auto nanometres = [](double v) { return yaml::formatNumber(std::round(v * 1e9) / 1e9 + 0.0); };
   yaml += "origin: [" + nanometres(g.origin.x()) + ", " + nanometres(g.origin.y()) + ", 0]\n";
   yaml += "negate: 0\n";
   yaml += "occupied_thresh: 1\n";
   yaml += "free_thresh: 0\n";
+  writeFileAtomically(image, pgm);
+  writeFileAtomically(yamlPath, yaml);
+}
+
+void saveOccupancyMap(const OccupancyMap& map, const std::filesystem::path& yamlPath) {
+  const std::filesystem::path image = imageBeside(yamlPath);
+  try {
+    validateOccupancyMap(map, yamlPath.string());
+  } catch (const InvalidInput& e) {
+    ARPLACE_REQUIRE(false, e.what());
+  }
+  const std::string pgm = rawPgm(map.width, map.height, "occupancy map", [&](int ix, int iy) {
+    const int v = map.at(ix, iy);
+    return static_cast<std::uint8_t>(v < 0 ? 205 : v <= 25 ? 254 : v >= 65 ? 0 : 205);
+  });
+  std::string yaml = "image: " + yaml::formatString(image.filename().string()) + "\n";
+  yaml += "mode: trinary\n";
+  yaml += "resolution: " + yaml::formatNumber(map.resolution) + "\n";
+  yaml += "origin: [" + nanometres(map.origin.x) + ", " + nanometres(map.origin.y) + ", " +
+          yaml::formatNumber(map.origin.yaw) + "]\n";
+  yaml += "negate: 0\n";
+  yaml += "occupied_thresh: 0.65\n";
+  yaml += "free_thresh: 0.196\n";
   writeFileAtomically(image, pgm);
   writeFileAtomically(yamlPath, yaml);
 }

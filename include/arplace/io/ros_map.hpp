@@ -119,4 +119,13 @@ std::uint8_t greyLevel(double value, const GreyScale& scale);
 ///         ends in ".pgm" (the image would replace it)
 void saveRosMap(const Grid& grid, const std::filesystem::path& yamlPath, const GreyScale& scale = {});
 
+/// Writes an occupancy map as map_saver does (trinary): `yamlPath` and its image beside it (the
+/// extension replaced by ".pgm"), an 8-bit raw PGM with 254 for free cells (value <= 25), 0 for
+/// occupied ones (>= 65), 205 for unknown and the values between; the YAML with `mode: trinary`,
+/// the map's resolution and origin (yaw included), `negate: 0`, `occupied_thresh: 0.65`,
+/// `free_thresh: 0.196`, under which every ROS loader reads the three greys back as they were
+/// meant. Each file atomically, the image first.
+/// @throws InvalidInput as saveRosMap; PreconditionError for a map validateOccupancyMap refuses
+void saveOccupancyMap(const OccupancyMap& map, const std::filesystem::path& yamlPath);
+
 }  // namespace arplace::io

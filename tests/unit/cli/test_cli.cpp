@@ -125,7 +125,9 @@ TEST_F(Cli, BrokenModelExitsThreeNamingTheModelFile) {
 
 TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
   const fs::path json = dir_ / "b.json";
-  const CliRun r = arplace::test::runCli("bench --runs 3 --json " + json.string());
+  // The cases this test checks; `bench` without --cases adds the office ones, about a second per
+  // step (tests/unit/fixtures/test_office_benchmark.cpp runs them, uninstrumented).
+  const CliRun r = arplace::test::runCli("bench --cases single_edge --runs 3 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(json));
   int overall = 0, singleEdgeOverall = 0;
@@ -142,6 +144,21 @@ TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
   }
   EXPECT_EQ(singleEdgeOverall, 2);  // 5 cm and 2.5 cm
   EXPECT_GE(overall, singleEdgeOverall);
+
+  // The session cases carry their world grid (docs/design.md §10) and the session's memory.
+  const CliRun s = arplace::test::runCli("bench --cases session --runs 1 --json " + json.string());
+  ASSERT_EQ(s.code, 0) << s.err;
+  int sized = 0;
+  const nlohmann::json session = nlohmann::json::parse(slurp(json));
+  for (const auto& row : session["rows"]) {
+    if (row["case"] != "case_study_step" || row["step"] != "overall") continue;
+    ++sized;
+    EXPECT_DOUBLE_EQ(row["width_m"].get<double>(), 5.0);
+    EXPECT_DOUBLE_EQ(row["height_m"].get<double>(), 4.5);
+    EXPECT_EQ(row["cells"].get<int>(), 9000);
+    EXPECT_GT(row["session_memory_mb"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(sized, 1);
 }
 
 }  // namespace

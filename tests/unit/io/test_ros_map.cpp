@@ -368,6 +368,26 @@ TEST(RosMapWriter, ScalesNonFiniteValuesAndRefusesPathsItCannotWrite) {
             std::string::npos);
 }
 
+TEST(RosMapWriter, AnOccupancyMapIsWrittenAsMapSaverWritesIt) {
+  const fs::path dir = arplace::test::freshTestDir("arplace_ros_map_saver");
+  OccupancyMap m;
+  m.width = 7;
+  m.height = 1;
+  m.resolution = 0.1;
+  m.origin = Pose2{2.5, -3.0, 0.25};
+  m.cells = {-1, 0, 25, 26, 64, 65, 100};
+  saveOccupancyMap(m, dir / "saved.yaml");
+  EXPECT_EQ(arplace::io::readFile(dir / "saved.yaml"),
+            "image: saved.pgm\nmode: trinary\nresolution: 0.1\norigin: [2.5, -3, 0.25]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  EXPECT_EQ(parsePgm(arplace::io::readFile(dir / "saved.pgm"), "saved.pgm").samples,
+            (std::vector<std::uint32_t>{205, 254, 254, 205, 205, 0, 0}));
+  const OccupancyMap back = loadRosMap(dir / "saved.yaml");
+  EXPECT_EQ(back.cells, (std::vector<std::int8_t>{-1, 0, 0, -1, -1, 100, 100}));
+  EXPECT_EQ(back.origin.yaw, 0.25);
+  fs::remove_all(dir);
+}
+
 TEST(RosMapFiles, LoadsAMapAndItsImageAndNamesTheFileThatFails) {
   const fs::path dir = arplace::test::freshTestDir("arplace_ros_map");
   std::ofstream(dir / "office.yaml") << kYaml;
