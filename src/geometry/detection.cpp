@@ -31,6 +31,16 @@ void requireFinite(bool finite, const char* field) {
 
 }  // namespace
 
+CameraChain PanTiltCamera::chainAt(double pan, double tilt) const {
+  Eigen::Isometry3d head = Eigen::Isometry3d::Identity();
+  head.linear() = (Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()))
+                      .toRotationMatrix();
+  CameraChain chain;
+  chain.robotToPanTilt = robotToPanTilt;
+  chain.panTiltToCamera = head * headToCamera;
+  return chain;
+}
+
 Eigen::Isometry3d toIsometry(const Pose6& pose) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = (Eigen::AngleAxisd(pose(5), Eigen::Vector3d::UnitZ()) *

@@ -1,6 +1,7 @@
 #include "arplace/io/scene_yaml.hpp"
 
 #include "arplace/base/error.hpp"
+#include "arplace/geometry/detection.hpp"
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/ros_map.hpp"
@@ -173,11 +174,71 @@ void parseTypes(const Reader& r, const YAML::Node& n, const std::string& path, S
   if (std::abs(total - 1.0) > 1e-6) r.fail(path, "probabilities must sum to 1, they sum to " + formatNumber(total), n);
 }
 
-SceneObject parseObject(const Reader& r, const YAML::Node& n, const std::string& path) {
-  const MapView m(r, n, path, {"name", "on", "pose", "covariance", "types"});
+// Six numbers [x, y, z, roll, pitch, yaw]; a null yaw when `yawMayBeNull` (then *yawKnown = false).
+Pose6 parsePose6(const Reader& r, const YAML::Node& n, const std::string& path, bool* yawKnown = nullptr) {
+  const auto s = r.sequence(n, path, 6, yawKnown ? "[x, y, z, roll, pitch, yaw] (yaw may be null)"
+                                                 : "[x, y, z, roll, pitch, yaw]");
+  Pose6 p = Pose6::Zero();
+  for (int i = 0; i < 6; ++i) {
+    if (i == 5 && yawKnown) {
+      *yawKnown = !s[5].IsNull();
+      if (!*yawKnown) continue;
+    }
+    p(i) = r.number(s[static_cast<std::size_t>(i)], at(path, static_cast<std::size_t>(i)));
+  }
+  return p;
+}
+
+// camera: {pan_tilt: [x, y, z, roll, pitch, yaw], head: [...]}: R <- PT and PT head <- C.
+PanTiltCamera parseCamera(const Reader& r, const YAML::Node& n) {
+  if (!n.IsMap()) r.fail("camera", "expected {pan_tilt: [x, y, z, roll, pitch, yaw], head: [...]}, got " + describe(n), n);
+  const MapView m(r, n, "camera", {"pan_tilt", "head"});
+  PanTiltCamera c;
+  c.robotToPanTilt = toIsometry(parsePose6(r, m.require("pan_tilt"), m.path("pan_tilt")));
+  c.headToCamera = toIsometry(parsePose6(r, m.require("head"), m.path("head")));
+  return c;
+}
+
+// detection: {pose: C <- O, covariance: 6x6, pan_tilt: [pan, tilt]}, propagated to the world
+// through the camera chain and the robot's estimate (geometry/detection.hpp).
+void parseDetection(const Reader& r, const YAML::Node& n, const std::string& path,
+                    const std::optional<PanTiltCamera>& camera, const RobotEstimate& robot, SceneObject& o) {
+  if (!n.IsMap())
+    r.fail(path, "expected {pose: [x, y, z, roll, pitch, yaw], covariance: 6x6, pan_tilt: [pan, tilt]}, got " + describe(n), n);
+  if (!camera) r.fail(path, "a detection needs the scene's camera: {pan_tilt: [...], head: [...]}", n);
+  const MapView m(r, n, path, {"pose", "covariance", "pan_tilt"});
+  bool yawKnown = true;
+  const Pose6 pose = parsePose6(r, m.require("pose"), m.path("pose"), &yawKnown);
+  Matrix6 covariance = Matrix6::Zero();
+  if (auto v = m.get("covariance")) covariance = r.covariance(*v, m.path("covariance"), {6});
+  const auto pt = r.sequence(m.require("pan_tilt"), m.path("pan_tilt"), 2, "[pan, tilt]");
+  const double pan = r.number(pt[0], at(m.path("pan_tilt"), 0));
+  const double tilt = r.number(pt[1], at(m.path("pan_tilt"), 1));
+  WorldDetection w;
+  try {
+    w = detectionToWorld(robot.pose, robot.covariance, camera->chainAt(pan, tilt), pose, covariance);
+  } catch (const InvalidInput& e) {
+    r.fail(path, e.what(), n);
+  }
+  const Pose2 planar = w.planarPose();
+  o.position = planar.translation();
+  if (yawKnown) o.yaw = normalizeAngle(planar.yaw);
+  o.covariance = w.planarCovariance();
+}
+
+SceneObject parseObject(const Reader& r, const YAML::Node& n, const std::string& path,
+                        const std::optional<PanTiltCamera>& camera, const RobotEstimate& robot) {
+  const MapView m(r, n, path, {"name", "on", "pose", "covariance", "detection", "types"});
   SceneObject o;
   o.name = r.name(m.require("name"), m.path("name"));
   o.table = r.name(m.require("on"), m.path("on"));
+  if (auto d = m.get("detection")) {
+    if (m.has("pose") || m.has("covariance"))
+      r.fail(path, "give either pose and covariance or a detection, not both", n);
+    parseDetection(r, *d, m.path("detection"), camera, robot, o);
+    parseTypes(r, m.require("types"), m.path("types"), o);
+    return o;
+  }
   {
     const std::string p = m.path("pose");
     const auto s = r.sequence(m.require("pose"), p, 3, "[x, y, yaw] (yaw may be null)");
@@ -243,13 +304,15 @@ Scene parseSceneRoot(const Reader& r, const YAML::Node& root) {
   if (!root.IsMap()) r.fail("", "expected a map of scene fields at the top level, got " + describe(root), root);
   const MapView m(r, root, "",
                   {"version", "grid", "samples", "robot", "tables", "obstacles", "objects", "failures", "task",
-                   "models", "put_down", "map"});
+                   "models", "put_down", "map", "camera"});
   Scene scene;
   r.version(m.require("version"));
   scene.version = 1;
   if (auto v = m.get("grid")) parseGrid(r, *v, scene.grid);
   if (auto v = m.get("samples")) parseSamples(r, *v, scene.samples);
   parseRobot(r, m.require("robot"), scene.robot);
+  std::optional<PanTiltCamera> camera;
+  if (auto v = m.get("camera")) camera = parseCamera(r, *v);
   if (auto v = m.get("tables")) {
     const auto s = boundedSequence(r, *v, "tables", L::maxTables, "tables");
     for (std::size_t i = 0; i < s.size(); ++i) scene.tables.push_back(parseTable(r, s[i], at("tables", i)));
@@ -262,7 +325,7 @@ Scene parseSceneRoot(const Reader& r, const YAML::Node& root) {
     const auto s = boundedSequence(r, *v, "objects", L::maxObjects, "objects");
     for (std::size_t i = 0; i < s.size(); ++i) {
       const std::string p = at("objects", i);
-      scene.objects.push_back(parseObject(r, s[i], p));
+      scene.objects.push_back(parseObject(r, s[i], p, camera, scene.robot));
     }
   }
   if (auto v = m.get("failures")) {

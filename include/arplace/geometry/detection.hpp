@@ -29,6 +29,16 @@ struct CameraChain {
   Eigen::Isometry3d panTiltToCamera = Eigen::Isometry3d::Identity();  ///< PT <- C (from the driver)
 };
 
+/// A camera on a pan-tilt unit (dissertation 4.2.1, Fig. 4.3): the unit's base fixed on the robot,
+/// its head turned by the pan (about the base's z) and then the tilt (about the panned y), the
+/// camera fixed on the head.
+struct PanTiltCamera {
+  Eigen::Isometry3d robotToPanTilt = Eigen::Isometry3d::Identity();  ///< R <- PT, the unit's base
+  Eigen::Isometry3d headToCamera = Eigen::Isometry3d::Identity();    ///< PT head <- C
+  /// The chain at a pan and tilt [rad]: PT <- C = Rz(pan) Ry(tilt) headToCamera.
+  CameraChain chainAt(double pan, double tilt) const;
+};
+
 /// An object pose in the world with its first-order covariance.
 struct WorldDetection {
   Pose6 pose;            ///< W <- O as (x, y, z, roll, pitch, yaw)

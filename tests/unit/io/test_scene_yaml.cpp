@@ -1,7 +1,10 @@
 #include "arplace/io/scene_yaml.hpp"
 
 #include "arplace/base/error.hpp"
+#include "arplace/geometry/detection.hpp"
 #include "arplace/geometry/table.hpp"
+#include "arplace/pipeline/report.hpp"
+#include "support/worlds.hpp"
 
 #include <gtest/gtest.h>
 
@@ -748,6 +751,84 @@ TEST(SceneYaml, AMapIsReadRelativeToTheSceneByLoadSceneOnly) {
   EXPECT_EQ(loaded.map->cells->at(0, 1), 100);  // the image's top-left pixel
   EXPECT_EQ(loaded.map->cells->at(2, 0), OccupancyMap::kUnknownCell);
   std::filesystem::remove_all(dir);
+}
+
+// An object given as a camera detection (dissertation 4.2.1): the scene's camera chain and the
+// robot's estimate carry it into the world, to first order (geometry/detection.hpp).
+const std::string kDetectionScene = R"(version: 1
+samples: {object: 200, seed: 3}
+robot:
+  pose: [2.2, 1.7, 0]
+  covariance: [[0.0004, 0, 0], [0, 0.0004, 0], [0, 0, 0.0009]]
+camera: {pan_tilt: [0.2, 0, 1.2, 0, 0, 0], head: [0.05, 0, 0.1, 0, 0, 0]}
+tables:
+  - {name: t, pose: [3.1, 1.7, 0], size: [0.8, 1.2], height: 0.727}
+objects:
+  - name: cup
+    on: t
+    detection:
+      pose: [0.45, 0, -0.573, 0, 0, -1.5708]
+      covariance: [[SX, 0, 0, 0, 0, 0], [0, SX, 0, 0, 0, 0], [0, 0, 0.0001, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.01]]
+      pan_tilt: [0, 0]
+    types: {cup: 1}
+)";
+
+std::string detectionScene(const std::string& variance) { return mutate(kDetectionScene, "SX, 0, 0, 0, 0, 0], [0, SX", variance + ", 0, 0, 0, 0, 0], [0, " + variance); }
+
+TEST(SceneYaml, ACameraDetectionBecomesTheObjectsWorldEstimate) {
+  const Scene s = parseScene(detectionScene("0.0001"), "det.yaml");
+  const SceneObject& cup = s.objects[0];
+  // The camera sits at (2.2 + 0.25, 1.7, 1.3) looking along +x: the object is at (2.9, 1.7).
+  EXPECT_NEAR(cup.position.x(), 2.9, 1e-12);
+  EXPECT_NEAR(cup.position.y(), 1.7, 1e-12);
+  ASSERT_TRUE(cup.yaw.has_value());
+  EXPECT_NEAR(*cup.yaw, -1.5708, 1e-12);
+  // The same numbers as the chain itself gives.
+  PanTiltCamera camera;
+  Pose6 mount = Pose6::Zero(), head = Pose6::Zero(), seen = Pose6::Zero();
+  mount << 0.2, 0, 1.2, 0, 0, 0;
+  head << 0.05, 0, 0.1, 0, 0, 0;
+  seen << 0.45, 0, -0.573, 0, 0, -1.5708;
+  camera.robotToPanTilt = toIsometry(mount);
+  camera.headToCamera = toIsometry(head);
+  Matrix6 c = Matrix6::Zero();
+  c.diagonal() << 0.0001, 0.0001, 0.0001, 0, 0, 0.01;
+  const WorldDetection w = detectionToWorld(s.robot.pose, s.robot.covariance, camera.chainAt(0.0, 0.0), seen, c);
+  EXPECT_LT((cup.covariance - w.planarCovariance()).cwiseAbs().maxCoeff(), 1e-15);
+  // The robot's yaw variance reaches the object's lateral position: 0.7 m away, 0.03 rad adds
+  // (0.7 * 0.03)^2 to the variance along y.
+  EXPECT_NEAR(cup.covariance(1, 1), 0.0004 + 0.0001 + 0.7 * 0.7 * 0.0009, 1e-9);
+  // A detection with a null yaw leaves the yaw unknown.
+  EXPECT_FALSE(parseScene(mutate(detectionScene("0.0001"), "-0.573, 0, 0, -1.5708]", "-0.573, 0, 0, null]"), "d.yaml")
+                   .objects[0]
+                   .yaw.has_value());
+}
+
+TEST(SceneYaml, AVaguerDetectionLowersTheBestProbability) {
+  const auto best = [](const std::string& variance) {
+    const Scene s = parseScene(detectionScene(variance), "det.yaml");
+    AnswerOptions o;
+    o.diagnose = false;
+    return answerQuery(s, test::syntheticCatalog(), {"cup"}, sceneGridGeometry(s), o).report.pMax;
+  };
+  const double sharp = best("0.0001"), vague = best("0.01");  // 1 cm and 10 cm in the camera frame
+  EXPECT_GT(sharp, 0.5);
+  EXPECT_LT(vague, sharp - 0.05) << "sharp " << sharp << ", vague " << vague;
+}
+
+TEST(SceneYaml, DetectionErrorsNameTheField) {
+  const std::string noCamera = mutate(detectionScene("0.0001"), "camera: {pan_tilt: [0.2, 0, 1.2, 0, 0, 0], head: [0.05, 0, 0.1, 0, 0, 0]}\n", "");
+  EXPECT_NE(sceneErrorOf(noCamera).find("objects[0].detection: a detection needs the scene's camera"), std::string::npos);
+  EXPECT_NE(sceneErrorOf(mutate(detectionScene("0.0001"), "    on: t\n", "    on: t\n    pose: [2.9, 1.7, 0]\n"))
+                .find("objects[0]: give either pose and covariance or a detection, not both"),
+            std::string::npos);
+  EXPECT_NE(sceneErrorOf(mutate(detectionScene("0.0001"), "pan_tilt: [0, 0]", "pan_tilt: [0]"))
+                .find("objects[0].detection.pan_tilt: expected [pan, tilt]"),
+            std::string::npos);
+  EXPECT_NE(sceneErrorOf(detectionScene("-0.01")).find("objects[0].detection.covariance"), std::string::npos);
+  EXPECT_NE(sceneErrorOf(mutate(detectionScene("0.0001"), "head: [0.05, 0, 0.1, 0, 0, 0]", "head: [0.05, 0]"))
+                .find("camera.head: expected [x, y, z, roll, pitch, yaw]"),
+            std::string::npos);
 }
 
 // The shipped scenes parse, validate, and describe what docs/scene-format.md says they do.
