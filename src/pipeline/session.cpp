@@ -215,7 +215,7 @@ struct Session::State {
   Input obstacles{clock};         // any change of the obstacles, their order and covariances included
   Input obstacleGeometry{clock};  // the set of obstacles, their poses and sizes
   Input pairChoice{clock};        // which two objects form the pair
-  std::map<std::string, Input> tableOutline;  // per table: its pose or outline
+  std::map<std::string, Input> tableOutline;  // per table: its pose, outline or covariance
 
   // ---- stages ----
   std::map<std::string, ObjectStages> objects;
@@ -577,10 +577,8 @@ struct Session::State {
   void addObjectStages(const SceneObject& o) { objects.insert_or_assign(o.name, ObjectStages(clock)); }
   void touchTableInputs(const std::string& name, bool geometryChanged) {
     tables.touch(clock);
-    if (geometryChanged) {
-      tableGeometry.touch(clock);
-      tableOutline.at(name).touch(clock);
-    }
+    tableOutline.at(name).touch(clock);  // its objects: the edge's pose and its uncertainty
+    if (geometryChanged) tableGeometry.touch(clock);
   }
   void touchObstacles(bool geometryChanged) {
     obstacles.touch(clock);

@@ -16,11 +16,12 @@
 namespace arplace {
 namespace {
 
-// L with L L^T = cov for a PSD 3x3 matrix, without heap allocation.
-Matrix3 psdFactor(const Matrix3& cov) {
-  Eigen::LLT<Matrix3> llt(cov);
+// L with L L^T = cov for a PSD matrix (3x3 or 2x2), without heap allocation.
+template <class M>
+M psdFactor(const M& cov) {
+  Eigen::LLT<M> llt(cov);
   if (llt.info() == Eigen::Success) return llt.matrixL();
-  Eigen::SelfAdjointEigenSolver<Matrix3> solver(cov);
+  Eigen::SelfAdjointEigenSolver<M> solver(cov);
   return solver.eigenvectors() * solver.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
 
@@ -66,6 +67,13 @@ const Grid& EdgeArplace::compute(const EdgeProblem& problem, EdgeTimings* timing
   const Matrix3 factor = psdFactor(yawFree);
   const Vector3 mean(problem.object.dx, 0.0, meanDpsi);
   Random rng(problem.seed);
+  // The edge's and the base's yaw uncertainty draw from a stream of their own, so that without
+  // them every sample is what it was.
+  const Matrix2 edgeCov = m2 * problem.edgeCovariance * m2;
+  const bool edgeUncertain = edgeCov.cwiseAbs().maxCoeff() > 0.0;
+  const Matrix2 edgeFactor = psdFactor(edgeCov);
+  const double yawSigma = std::sqrt(std::max(problem.robotYawVariance, 0.0));
+  Random extra(problem.seed ^ 0x6a09e667f3bcc909ULL);
   validCount_ = 0;
   double minX = std::numeric_limits<double>::infinity(), maxX = -minX, maxAbsY = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -73,10 +81,25 @@ const Grid& EdgeArplace::compute(const EdgeProblem& problem, EdgeTimings* timing
     Vector3 s = mean + factor * z;
     const double u = rng.uniform();  // drawn always, so the stream does not depend on yawKnown
     if (!problem.object.yawKnown) s.z() = kPi - 2.0 * kPi * u;  // uniform over (-pi, pi]
+    Vector2 edgeShift = Vector2::Zero();
+    if (edgeUncertain) {
+      const double z1 = extra.normal();
+      edgeShift = edgeFactor * Vector2(z1, extra.normal());
+    }
+    const double yawError = yawSigma > 0.0 ? yawSigma * extra.normal() : 0.0;
     Polygon& poly = boundaries_[static_cast<std::size_t>(validCount_)];
-    if (!model.reconstruct(s.x(), s.z(), poly, ws_)) continue;
+    if (!model.reconstruct(s.x() - edgeShift.x(), s.z() - yawError, poly, ws_)) continue;
+    const Vector2 object(s.x(), s.y());
+    const double c = std::cos(yawError), sn = std::sin(yawError);
     for (Vector2& v : poly) {
-      v.y() += s.y();  // the sample's RFS is the mean's shifted along the edge by its dy
+      // The sample's RFS is the mean's shifted along the edge by its dy, and by the edge's offset
+      // across it; then turned by the yaw error about the object.
+      v.x() += edgeShift.x();
+      v.y() += s.y();
+      if (yawError != 0.0) {
+        const Vector2 d = v - object;
+        v = object + Vector2(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
+      }
       minX = std::min(minX, v.x());
       maxX = std::max(maxX, v.x());
       maxAbsY = std::max(maxAbsY, std::abs(v.y()));

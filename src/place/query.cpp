@@ -78,8 +78,8 @@ void requireBoundedWork(const Scene& scene, const ModelCatalog& catalog, const S
 
 RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw) {
   RfsLocalization out;
-  // The robot's yaw uncertainty is not part of the conditioning: like the dissertation (4.2.2.3),
-  // only the position of the base is uncertain; the base always faces the edge when it grasps.
+  // The position uncertainty conditions the grid (4.2.2.3); the yaw's is sampled with the object
+  // (EdgeProblem::robotYawVariance).
   out.covariance = rotateCovarianceIntoFrame(Matrix2(robot.covariance.topLeftCorner<2, 2>()), rfsYaw);
   if (!robot.particles.empty()) {
     const Pose2 axes{0.0, 0.0, rfsYaw};
@@ -187,6 +187,9 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
           problem.mirror = mirror;
           problem.object = objectInEdgeFrame(edge, object.position, object.yaw, object.covariance);
           problem.robot = localizationInEdgeAxes(scene.robot, problem.object.rfs.frame.yaw);
+          if (table->covariance)
+            problem.edgeCovariance = rotateCovarianceIntoFrame(*table->covariance, problem.object.rfs.frame.yaw);
+          problem.robotYawVariance = scene.robot.particles.empty() ? scene.robot.covariance(2, 2) : 0.0;
           problem.samples = scene.samples.objectSamples;
           problem.resolution = world.resolution;
           // Same stream for both arms: the left-arm ARPlace of a mirrored object is then exactly the

@@ -33,6 +33,15 @@ struct EdgeProblem {
   bool mirror = false;
   ObjectInRfs object;          ///< mean and covariance of (dx, dy, dpsi) in the edge's axes
   RfsLocalization robot;
+  /// Uncertainty of the edge itself: its table's (x, y) pose covariance in the edge's axes [m^2].
+  /// Each object sample then draws an offset of the edge: the object's distance to the edge
+  /// changes by minus it, and the sample's boundary, which the grasp ties to the edge, moves by it.
+  Matrix2 edgeCovariance = Matrix2::Zero();
+  /// Variance of the base's yaw [rad^2] (the robot covariance's yaw). Each object sample then
+  /// draws a yaw error e of the base facing the edge: the object's yaw relative to the base
+  /// becomes dpsi - e, and the sample's boundary turns by e about the object (a base turned by e
+  /// sees the object where a straight one at the turned place would).
+  double robotYawVariance = 0.0;
   int samples = 100;           ///< Monte-Carlo samples of the object pose
   std::uint64_t seed = 1;
   double resolution = 0.05;    ///< [m]

@@ -426,14 +426,16 @@ TEST_F(SessionTest, ObstacleCovarianceOnlyKeepsThePassability) {
   expectEqualsFullRecomputation(session);
 }
 
-TEST_F(SessionTest, TableCovarianceOnlyRecomputesTheObstacleGrid) {
+TEST_F(SessionTest, TableCovarianceRecomputesTheObstacleGridAndItsObjectsButNotThePassability) {
   Table table = session.scene().tables[0];
   table.covariance = Matrix2::Identity() * 0.0004;  // 7.4: sigma 0.06 m -> 0.02 m
   session.setTable(table);
   session.result();
   EXPECT_EQ(session.lastRecomputed().occupancy, 1);
   EXPECT_EQ(session.lastRecomputed().blocked, 0);
-  EXPECT_EQ(session.lastRecomputed().objectArplaces, 0);
+  EXPECT_EQ(session.lastRecomputed().travelTime, 0);
+  // Both objects stand on it: their pose relative to its edges is as uncertain as the edges.
+  EXPECT_EQ(session.lastRecomputed().objectArplaces, 2);
   expectEqualsFullRecomputation(session);
 }
 

@@ -151,6 +151,78 @@ TEST(EdgeArplace, MoreRobotUncertaintyNeverRaisesPStarAndWidensTheArea) {
   }
 }
 
+TEST(EdgeArplace, AnUncertainEdgeLowersPStar) {
+  // The table's pose covariance reaches the object's pose relative to the edge: p* falls as the
+  // edge's sigma grows (4.3.4 for the object's own sigma), more slowly than for the object's own
+  // sigma since the place moves with the edge: only the object's distance to the edge is
+  // uncertain (at 0.2 m from it, an edge sigma of 0.2 m puts the object off the table in 16 % of
+  // the samples). Seeded, 400 samples; the tolerance 0.03 as for the object's sigma.
+  const GeneralizedSuccessModel model = syntheticB21rModel("side");
+  Summary previous{2.0, 0.0};
+  double first = 0.0;
+  for (const double sigma : {0.0, 0.05, 0.10, 0.20}) {
+    EdgeProblem p = problemFor(model, 0.2, -kPi / 2, 0.01, 0.05, 0.02);
+    p.samples = 400;
+    p.edgeCovariance = Matrix2::Identity() * sigma * sigma;
+    EdgeArplace engine;
+    const Summary s = summarize(engine.compute(p));
+    if (sigma == 0.0) first = s.pStar;
+    EXPECT_LE(s.pStar, previous.pStar + 0.03) << "sigma_edge " << sigma;
+    previous = s;
+  }
+  EXPECT_LT(previous.pStar, first - 0.1) << "p* " << first << " -> " << previous.pStar;
+  // Without edge uncertainty the grid is bit for bit what it was without the field.
+  EdgeProblem a = problemFor(model, 0.2, -kPi / 2, 0.02, 0.1, 0.03);
+  EdgeProblem b = a;
+  b.edgeCovariance = Matrix2::Zero();
+  b.robotYawVariance = 0.0;
+  EdgeArplace ea, eb;
+  EXPECT_EQ(maxAbsDifference(ea.compute(a), eb.compute(b)), 0.0);
+}
+
+TEST(EdgeArplace, TheBasesYawUncertaintyLowersPStarAndTurnsTheBoundariesAboutTheObject) {
+  const GeneralizedSuccessModel model = syntheticB21rModel("side");
+  double previous = 2.0, first = 0.0;
+  for (const double sigma : {0.0, 0.05, 0.15, 0.3}) {
+    EdgeProblem p = problemFor(model, 0.2, -kPi / 2, 0.01, 0.05, 0.02);
+    p.samples = 400;
+    p.robotYawVariance = sigma * sigma;
+    EdgeArplace engine;
+    const double pStar = summarize(engine.compute(p)).pStar;
+    if (sigma == 0.0) first = pStar;
+    EXPECT_LE(pStar, previous + 0.03) << "sigma_yaw " << sigma;
+    previous = pStar;
+  }
+  EXPECT_LT(previous, first - 0.1);
+  // One sample, no other uncertainty: the boundary is the straight one turned by the drawn error
+  // about the object at (dx, 0).
+  EdgeProblem straight = problemFor(model, 0.2, -kPi / 2, 0.0, 0.0, 0.0);
+  straight.samples = 1;
+  EdgeProblem turned = straight;
+  turned.robotYawVariance = 0.01;
+  EdgeArplace es, et;
+  es.compute(straight);
+  et.compute(turned);
+  const Polygon& b0 = es.boundaries()[0];
+  const Polygon& b1 = et.boundaries()[0];
+  ASSERT_FALSE(b1.empty());
+  // The engine draws the error from its second stream (seed ^ 0x6a09e667f3bcc909, white box).
+  Random extra(straight.seed ^ 0x6a09e667f3bcc909ULL);
+  const double e = 0.1 * extra.normal();
+  Polygon expected;
+  ReconstructionWorkspace ws;
+  ASSERT_TRUE(model.reconstruct(0.2, -kPi / 2 - e, expected, ws));
+  ASSERT_EQ(b1.size(), expected.size());
+  const Vector2 object(0.2, 0.0);
+  for (std::size_t i = 0; i < b1.size(); ++i) {
+    const Vector2 d = expected[i] - object;
+    const Vector2 want = object + Vector2(std::cos(e) * d.x() - std::sin(e) * d.y(), std::sin(e) * d.x() + std::cos(e) * d.y());
+    EXPECT_NEAR((b1[i] - want).norm(), 0.0, 1e-12) << i;
+  }
+  EXPECT_GT(std::abs(e), 1e-3);
+  EXPECT_NE(b0.size(), 0u);
+}
+
 TEST(EdgeArplace, ParticlesDrawnFromTheGaussianReproduceTheGaussianConditioning) {
   const GeneralizedSuccessModel model = syntheticB21rModel("side");
   const double sigma = 0.05;
