@@ -315,8 +315,9 @@ struct Session::State {
 
   const Grid& occupancyGrid() {
     const Grid* map = options.obstacles && scene.map ? &staticMapGrid() : nullptr;
-    run(occupancy, {tables.version(), obstacles.version(), staticMap.version()}, &SessionCounters::occupancy,
-        "obstacles", [&](Grid& g) {
+    const Version mapVersion = map ? staticMap.version() : Version{0};
+    run(occupancy, {tables.version(), obstacles.version(), mapVersion}, &SessionCounters::occupancy, "obstacles",
+        [&](Grid& g) {
           if (!options.obstacles) {
             g.reset(world, 0.0f);
             return;

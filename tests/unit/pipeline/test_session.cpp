@@ -211,6 +211,19 @@ TEST(SessionOnAMap, TheMapIsComputedOnceAndEveryStageEqualsItsFullRecomputation)
             std::string::npos);
 }
 
+TEST(SessionOnAMap, WithObstaclesOffTheMapStillBlocksTravelAndASecondResultRecomputesNothing) {
+  SessionOptions options;
+  options.obstacles = false;
+  Session session(caseStudyOnAMap(), test::syntheticCatalog(), options);
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().staticMap, 1);
+  const Index2 wall = *session.world().cellOf(Vector2(2.0, 2.65));
+  EXPECT_EQ(session.blocked().at(wall.x(), wall.y()), 1.0f);
+  EXPECT_EQ(session.occupancy().at(wall.x(), wall.y()), 0.0f);
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().total(), 0);
+}
+
 TEST(SessionOnAMap, WithoutItsCellsTheSceneIsRefusedNamingTheMap) {
   Scene s = caseStudyOnAMap();
   s.map->cells.reset();
