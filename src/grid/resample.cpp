@@ -101,17 +101,18 @@ void narrowRange(double a, double b, double lo, double hi, int& ix0, int& ix1) {
 
 }  // namespace
 
-void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
+CellWindow resampleIntoWindow(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
   requireResampleArgs(src, dstFromSrc, dst);
-  dst.fill(0.0f);
   const GridGeometry& gs = src.geometry();
   const GridGeometry& gd = dst.geometry();
   const int ws = gs.width, hs = gs.height;
-  if (ws == 0 || hs == 0 || gd.width == 0 || gd.height == 0) return;
+  if (ws == 0 || hs == 0 || gd.width == 0 || gd.height == 0) return {};
   const double rs = gs.resolution;
   // Bilinear support with the zero ring: centres of cells -1 and ws, i.e. half a cell beyond src.
   const CellRange cr = reachableCells(gd, dstFromSrc, gs.origin.x() - 0.5 * rs, gs.origin.y() - 0.5 * rs,
                                       gs.origin.x() + (ws + 0.5) * rs, gs.origin.y() + (hs + 0.5) * rs);
+  const CellWindow window{cr.ix0, cr.iy0, cr.ix1, cr.iy1};
+  fillWindow(dst, window, 0.0f);
   const AffineMap m = sourceCoordinates(gs, gd, dstFromSrc, true);
   const float* sd = src.data().data();
   const auto sstride = static_cast<std::size_t>(ws);
@@ -143,6 +144,13 @@ void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
       row[ix] = static_cast<float>(val);
     }
   }
+  return window;
+}
+
+void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {
+  requireResampleArgs(src, dstFromSrc, dst);
+  dst.fill(0.0f);
+  resampleIntoWindow(src, dstFromSrc, dst);
 }
 
 void resampleNearestInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst) {

@@ -110,6 +110,14 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   std::vector<float> bestContribution(world.cellCount(), 0.0f);
   Grid typeGrid(world), edgeWorld(world);
   std::vector<std::int16_t> typeLabel(world.cellCount(), -1);
+  // The cells each of these grids holds non-zero values in: the merge works on the region the
+  // object and its uncertainty reach, not on the whole map (edgeWorld, typeGrid; per slot below).
+  CellWindow edgeWindow, typeWindow;
+  const auto clearLabels = [&](std::vector<std::int16_t>& labels, const CellWindow& w) {
+    for (int iy = w.iy0; iy < w.iy1; ++iy)
+      std::fill(labels.begin() + static_cast<std::ptrdiff_t>(world.linearIndex(w.ix0, iy)),
+                labels.begin() + static_cast<std::ptrdiff_t>(world.linearIndex(w.ix1, iy)), std::int16_t{-1});
+  };
   // One engine per thread, reused across queries: its buffers are warm after the first query (the
   // steady state of EdgeArplace does not allocate).
   thread_local EdgeArplace engine;
@@ -134,6 +142,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   std::vector<std::vector<std::int16_t>> typeArmLabel;
   std::vector<std::vector<float>> armBestContribution;
   std::vector<char> slotTouched;
+  std::vector<CellWindow> slotWindow;
   auto slotFor = [&](std::size_t armIndex, int direction) {
     int& slot = slotOf[armIndex * directionYaw.size() + static_cast<std::size_t>(direction)];
     if (slot < 0) {
@@ -148,6 +157,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       typeArmLabel.emplace_back(world.cellCount(), std::int16_t{-1});
       armBestContribution.emplace_back(world.cellCount(), 0.0f);
       slotTouched.push_back(0);
+      slotWindow.emplace_back();
     }
     return static_cast<std::size_t>(slot);
   };
@@ -159,14 +169,16 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     if (grasps.empty())
       throw InvalidInput(scene.source, "objects." + object.name + ".types." + type, "type unknown to the model catalog");
     if (typeTouched) {
-      typeGrid.fill(0.0f);
-      std::fill(typeLabel.begin(), typeLabel.end(), std::int16_t{-1});
+      fillWindow(typeGrid, typeWindow, 0.0f);
+      clearLabels(typeLabel, typeWindow);
+      typeWindow = {};
       typeTouched = false;
     }
     for (std::size_t k = 0; k < typeArm.size(); ++k) {
       if (!slotTouched[k]) continue;
-      typeArm[k].fill(0.0f);
-      std::fill(typeArmLabel[k].begin(), typeArmLabel[k].end(), std::int16_t{-1});
+      fillWindow(typeArm[k], slotWindow[k], 0.0f);
+      clearLabels(typeArmLabel[k], slotWindow[k]);
+      slotWindow[k] = {};
       slotTouched[k] = 0;
     }
     for (const std::string& grasp : grasps) {
@@ -208,18 +220,21 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
           if (engine.validBoundaryCount() == 0) continue;
 
           auto start = Clock::now();
-          resampleInto(rfsGrid, problem.object.rfs.frame, edgeWorld);
+          fillWindow(edgeWorld, edgeWindow, 0.0f);  // the last edge's cells
+          edgeWindow = resampleIntoWindow(rfsGrid, problem.object.rfs.frame, edgeWorld);
           out.timingMs["resample"] += msSince(start);
 
           start = Clock::now();
           ArplaceSource source{type, grasp, arm, table->name, e, problem.object.rfs.frame.yaw};
           out.sources.push_back(source);
           const auto sourceIndex = static_cast<std::int16_t>(out.sources.size() - 1);
-          maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex);
+          maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex, edgeWindow);
+          typeWindow = typeWindow.unite(edgeWindow);
           typeTouched = true;
           if (options.keepArmGrids) {
             const std::size_t k = slotFor(armIndex, edgeDirection[static_cast<std::size_t>(e)]);
-            maxIntoLabelled(typeArm[k], typeArmLabel[k], edgeWorld, sourceIndex);
+            maxIntoLabelled(typeArm[k], typeArmLabel[k], edgeWorld, sourceIndex, edgeWindow);
+            slotWindow[k] = slotWindow[k].unite(edgeWindow);
             slotTouched[k] = 1;
           }
           if (options.keepLayers) {
@@ -233,27 +248,28 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     }
     // Weighted sum over types (dissertation 5.7, eq. 5.5).
     const auto start = Clock::now();
-    if (typeTouched) addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability));
-    const std::span<const float> v = typeGrid.data();
-    for (std::size_t i = 0; typeTouched && i < v.size(); ++i) {
-      const float c = static_cast<float>(typeProbability) * v[i];
-      if (c > bestContribution[i]) {
-        bestContribution[i] = c;
-        out.label[i] = typeLabel[i];
-      }
+    // The best contribution so far per cell labels the sum with its dominant source.
+    const auto relabel = [&](const Grid& grid, const std::vector<std::int16_t>& labels, const CellWindow& w,
+                             std::vector<float>& best, std::vector<std::int16_t>& label) {
+      const std::span<const float> v = grid.data();
+      for (int iy = w.iy0; iy < w.iy1; ++iy)
+        for (std::size_t i = world.linearIndex(w.ix0, iy), end = world.linearIndex(w.ix1, iy); i < end; ++i) {
+          const float c = static_cast<float>(typeProbability) * v[i];
+          if (c > best[i]) {
+            best[i] = c;
+            label[i] = labels[i];
+          }
+        }
+    };
+    if (typeTouched) {
+      addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability), typeWindow);
+      relabel(typeGrid, typeLabel, typeWindow, bestContribution, out.label);
     }
     for (std::size_t k = 0; k < typeArm.size(); ++k) {
       if (!slotTouched[k]) continue;
       ArmDirectionGrid& g = out.armGrids[k];
-      addScaledInto(g.probability, typeArm[k], static_cast<float>(typeProbability));
-      const std::span<const float> va = typeArm[k].data();
-      for (std::size_t i = 0; i < va.size(); ++i) {
-        const float c = static_cast<float>(typeProbability) * va[i];
-        if (c > armBestContribution[k][i]) {
-          armBestContribution[k][i] = c;
-          g.label[i] = typeArmLabel[k][i];
-        }
-      }
+      addScaledInto(g.probability, typeArm[k], static_cast<float>(typeProbability), slotWindow[k]);
+      relabel(typeArm[k], typeArmLabel[k], slotWindow[k], armBestContribution[k], g.label);
     }
     if (options.keepLayers) out.layers.push_back({"type_" + type, typeGrid});
     out.timingMs["merge"] += msSince(start);

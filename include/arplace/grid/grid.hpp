@@ -98,15 +98,35 @@ std::size_t deepestOf(const Grid& grid, float level, std::span<const std::size_t
 /// unique. Invalid for an empty grid or one of NaNs only.
 CellValue argmaxDeepest(const Grid& grid);
 
+/// A rectangle of cells [ix0, ix1) x [iy0, iy1) of a grid; empty when either range is.
+struct CellWindow {
+  int ix0 = 0, iy0 = 0, ix1 = 0, iy1 = 0;
+  bool empty() const { return ix1 <= ix0 || iy1 <= iy0; }
+  /// The smallest window holding both (an empty one adds nothing).
+  CellWindow unite(const CellWindow& other) const;
+  /// Every cell of `g`.
+  static CellWindow all(const GridGeometry& g) { return {0, 0, g.width, g.height}; }
+};
+
+/// Sets the cells of `window` (clipped to the grid) to `value`.
+void fillWindow(Grid& grid, const CellWindow& window, float value);
+
 /// acc = max(acc, other) per cell. @throws PreconditionError if the geometries differ.
 void maxInto(Grid& acc, const Grid& other);
 /// acc = max(acc, other) per cell, and labels[cell] = label where other is strictly larger.
 /// `labels` must have one entry per cell.
 void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label);
+/// The same on the cells of `window` only (clipped to the grid): equal to the whole-grid version
+/// when `other` is 0 outside the window and acc >= 0.
+void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label,
+                     const CellWindow& window);
 /// acc *= other per cell.
 void multiplyInto(Grid& acc, const Grid& other);
 /// acc += weight * other per cell.
 void addScaledInto(Grid& acc, const Grid& other, float weight);
+/// The same on the cells of `window` only (clipped to the grid): equal to the whole-grid version
+/// when `other` is 0 outside the window.
+void addScaledInto(Grid& acc, const Grid& other, float weight, const CellWindow& window);
 /// Sets acc to 0 wherever mask is 0 (mask values are taken as booleans: != 0 keeps the cell).
 void maskInto(Grid& acc, const Grid& mask);
 /// Sum of all cells.

@@ -16,6 +16,11 @@ namespace arplace {
 /// @throws PreconditionError if src and dst are the same grid or the pose is not finite
 void resampleInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst);
 
+/// resampleInto on the cells `src` can reach only: the returned window of dst (the bilinear support
+/// of `src`, clipped to dst) is set, 0 where `src` gives nothing; every other cell of dst is left as
+/// it was. Equal to resampleInto where dst was 0 outside the window; work proportional to the window.
+CellWindow resampleIntoWindow(const Grid& src, const Pose2& dstFromSrc, Grid& dst);
+
 /// Like resampleInto but nearest-cell instead of bilinear (exact for aligned lattices).
 void resampleNearestInto(const Grid& src, const Pose2& dstFromSrc, Grid& dst);
 
