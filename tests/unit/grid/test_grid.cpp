@@ -262,5 +262,33 @@ TEST(Grid, MaxAbsDifferenceTreatsNanAndInfinity) {
   EXPECT_EQ(maxAbsDifference(a, b), 0.0);
 }
 
+TEST(GridWindows, WindowedMergesEqualTheWholeOnesWhereTheOtherGridIsZeroOutside) {
+  const GridGeometry g = test::makeGeometry(0.0, 0.0, 0.1, 9, 7);
+  const CellWindow w{2, 1, 6, 5};
+  Grid other(g, 0.0f);
+  for (int iy = w.iy0; iy < w.iy1; ++iy)
+    for (int ix = w.ix0; ix < w.ix1; ++ix) other.at(ix, iy) = 0.1f * static_cast<float>(ix + iy);
+  Grid a(g, 0.3f), b(g, 0.3f);
+  std::vector<std::int16_t> la(g.cellCount(), 4), lb(g.cellCount(), 4);
+  maxIntoLabelled(a, la, other, 9);
+  maxIntoLabelled(b, lb, other, 9, w);
+  EXPECT_EQ(maxAbsDifference(a, b), 0.0);
+  EXPECT_EQ(la, lb);
+  addScaledInto(a, other, 0.7f);
+  addScaledInto(b, other, 0.7f, w);
+  EXPECT_EQ(maxAbsDifference(a, b), 0.0);
+  // Windows clip to the grid, unite, and fill only their cells.
+  EXPECT_TRUE((CellWindow{3, 3, 3, 8}).empty());
+  const CellWindow u = w.unite(CellWindow{5, 0, 12, 2});
+  EXPECT_EQ(u.ix0, 2);
+  EXPECT_EQ(u.iy0, 0);
+  EXPECT_EQ(u.ix1, 12);
+  EXPECT_EQ(u.iy1, 5);
+  EXPECT_EQ(w.unite(CellWindow{}).ix1, w.ix1);
+  Grid f(g, 1.0f);
+  fillWindow(f, u, 0.0f);
+  EXPECT_EQ(sum(f), static_cast<double>(g.cellCount() - 7 * 5));  // x 2..8 of the grid, y 0..4
+}
+
 }  // namespace
 }  // namespace arplace

@@ -202,5 +202,29 @@ TEST(MirrorGridY, RequiresASymmetricLattice) {
   EXPECT_THROW(mirrorGridY(src, out), PreconditionError);
 }
 
+TEST(Resample, TheWindowedResampleWritesItsWindowAndEqualsTheWholeOne) {
+  // A small source turned and shifted into a larger destination: the window covers every cell
+  // the whole resample makes non-zero, the cells outside it keep what they held, and inside it
+  // the values are the whole resample's bit for bit.
+  const Grid src = randomGrid(makeGeometry(-0.3, -0.2, 0.05, 12, 8), 5);
+  const Pose2 frame{1.1, 0.7, 0.4};
+  Grid whole(makeGeometry(0.0, 0.0, 0.05, 60, 50), 0.0f);
+  resampleInto(src, frame, whole);
+  Grid windowed(whole.geometry(), 7.0f);
+  const CellWindow w = resampleIntoWindow(src, frame, windowed);
+  ASSERT_FALSE(w.empty());
+  EXPECT_LT(static_cast<double>((w.ix1 - w.ix0) * (w.iy1 - w.iy0)), 0.3 * 60 * 50);
+  for (int iy = 0; iy < 50; ++iy)
+    for (int ix = 0; ix < 60; ++ix) {
+      const bool inside = ix >= w.ix0 && ix < w.ix1 && iy >= w.iy0 && iy < w.iy1;
+      if (inside) {
+        EXPECT_EQ(windowed.at(ix, iy), whole.at(ix, iy)) << ix << ", " << iy;
+      } else {
+        EXPECT_EQ(windowed.at(ix, iy), 7.0f) << ix << ", " << iy;
+        EXPECT_EQ(whole.at(ix, iy), 0.0f) << ix << ", " << iy;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace arplace
