@@ -74,7 +74,9 @@ Grid resampleOccupancy(const OccupancyMap& map, UnknownCells unknown, const Grid
   // The world axes in map units, and a world cell's side along them.
   const Vector2 ex(c, -s), ey(s, c);
   const double side = world.resolution * scale;
-  const auto clampIndex = [](double v, long size) { return static_cast<long>(std::clamp(v, 0.0, static_cast<double>(size) - 1.0)); };
+  const auto clampIndex = [](double v, long size) {
+    return static_cast<long>(std::clamp(v, 0.0, static_cast<double>(size) - 1.0));
+  };
 
   Grid out(world, 0.0f);
   for (int iy = 0; iy < world.height; ++iy) {
@@ -89,14 +91,17 @@ Grid resampleOccupancy(const OccupancyMap& map, UnknownCells unknown, const Grid
         v0 = std::min(v0, p.y());
         v1 = std::max(v1, p.y());
       }
-      const long i0 = clampIndex(std::floor(u0 + kTouch), map.width), i1 = clampIndex(std::ceil(u1 - kTouch) - 1.0, map.width);
-      const long j0 = clampIndex(std::floor(v0 + kTouch), map.height), j1 = clampIndex(std::ceil(v1 - kTouch) - 1.0, map.height);
+      const long i0 = clampIndex(std::floor(u0 + kTouch), map.width);
+      const long i1 = clampIndex(std::ceil(u1 - kTouch) - 1.0, map.width);
+      const long j0 = clampIndex(std::floor(v0 + kTouch), map.height);
+      const long j1 = clampIndex(std::ceil(v1 - kTouch) - 1.0, map.height);
       // The world cell's extent along the world axes, for the separating-axis test of a rotation.
       const double ax = corners[0].dot(ex), ay = corners[0].dot(ey);
       // A world cell that reaches outside the map by more than touching overlaps the unknown.
       bool outside = false;
       for (const Vector2& p : corners)
-        outside = outside || p.x() < -kTouch || p.y() < -kTouch || p.x() > map.width + kTouch || p.y() > map.height + kTouch;
+        outside = outside || p.x() < -kTouch || p.y() < -kTouch || p.x() > map.width + kTouch ||
+                  p.y() > map.height + kTouch;
       float best = outside ? unknownValue : 0.0f;
       if (u1 - kTouch <= 0.0 || v1 - kTouch <= 0.0 || u0 + kTouch >= map.width || v0 + kTouch >= map.height) {
         out.at(ix, iy) = best;  // no map cell overlaps it

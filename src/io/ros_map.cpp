@@ -170,7 +170,8 @@ GreyImage parsePgm(std::string_view bytes, std::string_view source) {
 
 OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml) {
   const std::size_t count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  ARPLACE_REQUIRE(image.width > 0 && image.height > 0 && image.maxval > 0 && (image.channels == 1 || image.channels == 3) &&
+  ARPLACE_REQUIRE(image.width > 0 && image.height > 0 && image.maxval > 0 &&
+                      (image.channels == 1 || image.channels == 3) &&
                       image.samples.size() == count && (image.alpha.empty() || image.alpha.size() == count),
                   "image must hold width x height samples of 1 or 3 channels");
   OccupancyMap map;

@@ -148,7 +148,8 @@ GreyImage parsePng(std::string_view bytes, std::string_view source) {
     std::uint32_t sum = 0;
     for (int c = 0; c < colours; ++c) sum += sampleAt(at + static_cast<std::size_t>(c * bytesPerChannel));
     image.samples[i] = sum;
-    if (alpha) image.alpha[i] = static_cast<std::uint16_t>(sampleAt(at + static_cast<std::size_t>(colours * bytesPerChannel)));
+    if (alpha)
+      image.alpha[i] = static_cast<std::uint16_t>(sampleAt(at + static_cast<std::size_t>(colours * bytesPerChannel)));
   }
   return image;
 }

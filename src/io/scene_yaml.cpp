@@ -191,7 +191,8 @@ Pose6 parsePose6(const Reader& r, const YAML::Node& n, const std::string& path, 
 
 // camera: {pan_tilt: [x, y, z, roll, pitch, yaw], head: [...]}: R <- PT and PT head <- C.
 PanTiltCamera parseCamera(const Reader& r, const YAML::Node& n) {
-  if (!n.IsMap()) r.fail("camera", "expected {pan_tilt: [x, y, z, roll, pitch, yaw], head: [...]}, got " + describe(n), n);
+  if (!n.IsMap())
+    r.fail("camera", "expected {pan_tilt: [x, y, z, roll, pitch, yaw], head: [...]}, got " + describe(n), n);
   const MapView m(r, n, "camera", {"pan_tilt", "head"});
   PanTiltCamera c;
   c.robotToPanTilt = toIsometry(parsePose6(r, m.require("pan_tilt"), m.path("pan_tilt")));
@@ -204,7 +205,9 @@ PanTiltCamera parseCamera(const Reader& r, const YAML::Node& n) {
 void parseDetection(const Reader& r, const YAML::Node& n, const std::string& path,
                     const std::optional<PanTiltCamera>& camera, const RobotEstimate& robot, SceneObject& o) {
   if (!n.IsMap())
-    r.fail(path, "expected {pose: [x, y, z, roll, pitch, yaw], covariance: 6x6, pan_tilt: [pan, tilt]}, got " + describe(n), n);
+    r.fail(path,
+           "expected {pose: [x, y, z, roll, pitch, yaw], covariance: 6x6, pan_tilt: [pan, tilt]}, got " + describe(n),
+           n);
   if (!camera) r.fail(path, "a detection needs the scene's camera: {pan_tilt: [...], head: [...]}", n);
   const MapView m(r, n, path, {"pose", "covariance", "pan_tilt"});
   bool yawKnown = true;

@@ -29,8 +29,8 @@ SessionCounters& SessionCounters::operator+=(const SessionCounters& o) {
 }
 
 int SessionCounters::total() const {
-  return objectArplaces + occupancy + staticMap + repeller + combined + twoObject + pairCombined + blocked + travelTime + utility +
-         planInputs + plans;
+  return objectArplaces + occupancy + staticMap + repeller + combined + twoObject + pairCombined + blocked +
+         travelTime + utility + planInputs + plans;
 }
 
 Grid twoObjectRequiredYaw(const TwoObjectArplace& two) {

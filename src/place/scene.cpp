@@ -331,8 +331,9 @@ void validateScene(const Scene& scene, std::string_view source) {
     throw InvalidInput(source, scene.grid.bounds ? "grid.bounds" : "grid",
                        "the scene's grid would have about " + shortestDecimal(cells) + " cells at resolution " + shortestDecimal(res) +
                            " m, more than " + shortestDecimal(kMaxSceneGridCells) +
-                           (scene.map && !scene.grid.bounds ? " (the grid covers the map: give grid.bounds, or a coarser resolution)"
-                                                            : " (check bounds, resolution and coordinates)"));
+                           (scene.map && !scene.grid.bounds
+                                ? " (the grid covers the map: give grid.bounds, or a coarser resolution)"
+                                : " (check bounds, resolution and coordinates)"));
 }
 
 }  // namespace arplace

@@ -83,7 +83,8 @@ GreyImage parseMapImage(std::string_view bytes, std::string_view source);
 /// free)); raw: round(255 shade) when 0..100, else unknown (negate does not apply, as in Nav2).
 /// Alpha, as ROS 1 and Nav2 agree for the pixels map savers write: in trinary mode the opacity is
 /// averaged in as a fourth channel beside R, G and B (grey counts as three equal channels), in
-/// scale mode a pixel that is not opaque is unknown, raw mode ignores it. Rows are flipped so that row 0 of the map is the image's bottom row.
+/// scale mode a pixel that is not opaque is unknown, raw mode ignores it. Rows are flipped so that
+/// row 0 of the map is the image's bottom row.
 OccupancyMap occupancyFromImage(const GreyImage& image, const RosMapYaml& yaml);
 
 /// Reads the map YAML at `path` and its image (PGM or PNG, parseMapImage).
