@@ -62,8 +62,11 @@ void printTable(const BenchArgs& args, const std::vector<BenchmarkRow>& rows, co
     if (r.cells && r.step == "overall") {
       if (!sized) std::printf("world grids and session memory:\n");
       sized = true;
-      std::printf("  %-26s %6.1f m x %6.1f m, %9zu cells, session %7.1f MB\n", r.caseName.c_str(), *r.widthM,
-                  *r.heightM, *r.cells, r.sessionMemoryMb.value_or(0.0));
+      std::printf("  %-26s %6.1f m x %6.1f m, %9zu cells, session ", r.caseName.c_str(), *r.widthM, *r.heightM, *r.cells);
+      if (r.sessionMemoryMb)
+        std::printf("%7.1f MB\n", *r.sessionMemoryMb);
+      else
+        std::printf("memory unknown (malloc statistics unavailable)\n");
     }
   std::printf("dissertation figures:\n");
   std::string last;

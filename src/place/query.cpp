@@ -249,12 +249,13 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     // Weighted sum over types (dissertation 5.7, eq. 5.5).
     const auto start = Clock::now();
     // The best contribution so far per cell labels the sum with its dominant source.
+    const float weight = static_cast<float>(typeProbability);  // (a lambda cannot capture a binding)
     const auto relabel = [&](const Grid& grid, const std::vector<std::int16_t>& labels, const CellWindow& w,
                              std::vector<float>& best, std::vector<std::int16_t>& label) {
       const std::span<const float> v = grid.data();
       for (int iy = w.iy0; iy < w.iy1; ++iy)
         for (std::size_t i = world.linearIndex(w.ix0, iy), end = world.linearIndex(w.ix1, iy); i < end; ++i) {
-          const float c = static_cast<float>(typeProbability) * v[i];
+          const float c = weight * v[i];
           if (c > best[i]) {
             best[i] = c;
             label[i] = labels[i];

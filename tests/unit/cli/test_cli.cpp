@@ -11,6 +11,15 @@
 #include <fstream>
 #include <string>
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ARPLACE_HAS_ASAN 1
+#endif
+#endif
+#ifndef ARPLACE_HAS_ASAN
+#define ARPLACE_HAS_ASAN 0
+#endif
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -156,7 +165,11 @@ TEST_F(Cli, BenchWritesRowsWithOverallAndSpeedup) {
     EXPECT_DOUBLE_EQ(row["width_m"].get<double>(), 5.0);
     EXPECT_DOUBLE_EQ(row["height_m"].get<double>(), 4.5);
     EXPECT_EQ(row["cells"].get<int>(), 9000);
+#if defined(__SANITIZE_ADDRESS__) || ARPLACE_HAS_ASAN
+    EXPECT_FALSE(row.contains("session_memory_mb"));  // ASan's allocator: malloc cannot say
+#else
     EXPECT_GT(row["session_memory_mb"].get<double>(), 0.0);
+#endif
   }
   EXPECT_EQ(sized, 1);
 }
