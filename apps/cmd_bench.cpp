@@ -62,7 +62,8 @@ void printTable(const BenchArgs& args, const std::vector<BenchmarkRow>& rows, co
     if (r.cells && r.step == "overall") {
       if (!sized) std::printf("world grids and session memory:\n");
       sized = true;
-      std::printf("  %-26s %6.1f m x %6.1f m, %9zu cells, session ", r.caseName.c_str(), *r.widthM, *r.heightM, *r.cells);
+      std::printf("  %-26s %6.1f m x %6.1f m, %9zu cells, %10.0f states settled, session ", r.caseName.c_str(),
+                  *r.widthM, *r.heightM, *r.cells, r.statesSettled.value_or(0.0));
       if (r.sessionMemoryMb)
         std::printf("%7.1f MB\n", *r.sessionMemoryMb);
       else
@@ -98,6 +99,7 @@ nlohmann::json rowsJson(const std::vector<BenchmarkRow>& rows) {
       row["cells"] = *r.cells;
     }
     if (r.sessionMemoryMb) row["session_memory_mb"] = *r.sessionMemoryMb;
+    if (r.statesSettled) row["states_settled"] = *r.statesSettled;
     out["rows"].push_back(row);
   }
   return out;

@@ -236,6 +236,7 @@ struct Session::State {
 
   // ---- the refresh in progress and the results ----
   SessionCounters counting;
+  std::size_t settledThisRefresh = 0;  // travel-time states settled by the refresh in progress
   std::map<std::string, double> stageMs;
   SessionResult result;
   SessionCounters last;
@@ -400,6 +401,7 @@ struct Session::State {
     run(travel, {blocked.version(), robotPose.version()}, &SessionCounters::travelTime, "travel_time",
         [&](TravelValue& v) {
           planner.compute(mask, scene.robot.pose, options.motion, v.field);
+          settledThisRefresh += planner.settledStates();
           v.known = true;
         });
     return travel.value;
@@ -524,6 +526,7 @@ struct Session::State {
           w.motion = options.motion;
           w.energy = options.energy;
           v = evaluatePlans(w, first, second, b, &t.field, &planner, &planFields);
+          if (v) settledThisRefresh += v->statesSettled;
         });
     return plans.value;
   }
@@ -532,6 +535,7 @@ struct Session::State {
   void refresh() {
     const auto start = Clock::now();
     counting = {};
+    settledThisRefresh = 0;
     stageMs = {{"arplaces", 0.0},    {"obstacles", 0.0}, {"repeller", 0.0}, {"two_objects", 0.0},
                {"travel_time", 0.0}, {"utility", 0.0},   {"plans", 0.0}};
     // The grids every result shows, also when no place needs them.
@@ -550,6 +554,7 @@ struct Session::State {
     result.recomputed = counting;
     result.refreshMs = msSince(start);
     result.stageMs = stageMs;
+    result.statesSettled = settledThisRefresh;
     last = counting;
     total += counting;
   }

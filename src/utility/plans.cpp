@@ -160,6 +160,7 @@ struct Evaluator {
   TravelTimePlanner& planner;
   PlanFieldCache* cache = nullptr;
   int runs = 0;
+  std::size_t settled = 0;  // states the runs settled
   const TravelTimeField* fromRobot = nullptr;
   std::shared_ptr<const TravelTimeField> toPutDownField;    // reversed model, started at the put-down pose
   std::shared_ptr<const TravelTimeField> fromPutDownField;  // = toPutDownField when the model is its own reversal
@@ -176,6 +177,7 @@ struct Evaluator {
     std::shared_ptr<TravelTimeField> f = newField();
     planner.compute(world.blocked, start, model, *f);
     ++runs;
+    settled += planner.settledStates();
     return f;
   }
 
@@ -261,6 +263,7 @@ struct Evaluator {
       c = chooseOn(g, *f, pLater);
       if (certified(c, g, *f, pLater)) break;
       if (hopeless(*f)) {
+        settled += planner.settledStates();
         if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
         c = PlaceChoice{};
         return nullptr;
@@ -272,6 +275,7 @@ struct Evaluator {
       limit = c.found ? std::max(1.25 * limit, needed) : 2.0 * limit;
       planner.resume(limit, *f);
     }
+    settled += planner.settledStates();
     if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
     return f;
   }
@@ -731,6 +735,7 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
     if (p.feasible && (!out.best || p.utility > plans[static_cast<std::size_t>(*out.best)].utility)) out.best = p.kind;
   out.byThreshold = selectByThreshold(plans, out.twoObjectP, out.threshold);
   out.dijkstraRuns = ev.runs;
+  out.statesSettled = ev.settled;
   out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -156,6 +156,8 @@ struct SessionResult {
   /// place; `plans->best` is the plan to follow, `plans->byThreshold` the rule of 5.6.3.3.
   std::optional<TwoObjectPlans> plans;
   SessionCounters recomputed;               ///< what this refresh recomputed
+  /// Travel-time search states settled by this refresh: the robot's field and the plans' fields.
+  std::size_t statesSettled = 0;
   double refreshMs = 0.0;                   ///< wall clock of this refresh [ms]
   /// Wall clock per stage of this refresh [ms]: "arplaces", "obstacles" (occupancy and the
   /// combined grids), "repeller", "two_objects", "travel_time" (passability and Dijkstra),

@@ -191,6 +191,7 @@ struct TwoObjectPlans {
   double twoObjectP = 0.0;                    ///< p12 at E's place (0 when E has no place)
   double threshold = 0.85;                    ///< TaskWeights::twoObjectThreshold used
   int dijkstraRuns = 0;                       ///< travel-time runs made (not counting a reused robot field)
+  std::size_t statesSettled = 0;              ///< search states those runs settled (their sum)
   double ms = 0.0;                            ///< wall clock of the evaluation [ms]
   const PlanEvaluation& plan(PlanKind k) const { return plans[static_cast<std::size_t>(k)]; }
 };
