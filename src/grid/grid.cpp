@@ -174,52 +174,30 @@ CellWindow CellWindow::unite(const CellWindow& other) const {
   return {std::min(ix0, other.ix0), std::min(iy0, other.iy0), std::max(ix1, other.ix1), std::max(iy1, other.iy1)};
 }
 
-namespace {
-
-CellWindow clipped(const CellWindow& w, const GridGeometry& g) {
-  return {std::max(w.ix0, 0), std::max(w.iy0, 0), std::min(w.ix1, g.width), std::min(w.iy1, g.height)};
-}
-
-}  // namespace
-
 void fillWindow(Grid& grid, const CellWindow& window, float value) {
-  const CellWindow w = clipped(window, grid.geometry());
-  if (w.empty()) return;
-  for (int iy = w.iy0; iy < w.iy1; ++iy) {
-    float* row = grid.data().data() + grid.geometry().linearIndex(0, iy);
-    std::fill(row + w.ix0, row + w.ix1, value);
-  }
+  float* g = grid.data().data();
+  forEachCellIn(grid.geometry(), window, [&](std::size_t i) { g[i] = value; });
 }
 
 void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label,
                      const CellWindow& window) {
   requireSameGeometry(acc, other);
   ARPLACE_REQUIRE(labels.size() == acc.data().size(), "labels must have one entry per cell");
-  const CellWindow w = clipped(window, acc.geometry());
-  if (w.empty()) return;
-  for (int iy = w.iy0; iy < w.iy1; ++iy) {
-    const std::size_t row = acc.geometry().linearIndex(0, iy);
-    float* a = acc.data().data() + row;
-    const float* o = other.data().data() + row;
-    std::int16_t* l = labels.data() + row;
-    for (int ix = w.ix0; ix < w.ix1; ++ix) {
-      const bool larger = o[ix] > a[ix];
-      a[ix] = larger ? o[ix] : a[ix];
-      l[ix] = larger ? label : l[ix];
-    }
-  }
+  float* a = acc.data().data();
+  const float* o = other.data().data();
+  std::int16_t* l = labels.data();
+  forEachCellIn(acc.geometry(), window, [&](std::size_t i) {
+    const bool larger = o[i] > a[i];
+    a[i] = larger ? o[i] : a[i];
+    l[i] = larger ? label : l[i];
+  });
 }
 
 void addScaledInto(Grid& acc, const Grid& other, float weight, const CellWindow& window) {
   requireSameGeometry(acc, other);
-  const CellWindow w = clipped(window, acc.geometry());
-  if (w.empty()) return;
-  for (int iy = w.iy0; iy < w.iy1; ++iy) {
-    const std::size_t row = acc.geometry().linearIndex(0, iy);
-    float* a = acc.data().data() + row;
-    const float* o = other.data().data() + row;
-    for (int ix = w.ix0; ix < w.ix1; ++ix) a[ix] += weight * o[ix];
-  }
+  float* a = acc.data().data();
+  const float* o = other.data().data();
+  forEachCellIn(acc.geometry(), window, [&](std::size_t i) { a[i] += weight * o[i]; });
 }
 
 void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label) {

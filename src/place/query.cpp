@@ -114,9 +114,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   // object and its uncertainty reach, not on the whole map (edgeWorld, typeGrid; per slot below).
   CellWindow edgeWindow, typeWindow;
   const auto clearLabels = [&](std::vector<std::int16_t>& labels, const CellWindow& w) {
-    for (int iy = w.iy0; iy < w.iy1; ++iy)
-      std::fill(labels.begin() + static_cast<std::ptrdiff_t>(world.linearIndex(w.ix0, iy)),
-                labels.begin() + static_cast<std::ptrdiff_t>(world.linearIndex(w.ix1, iy)), std::int16_t{-1});
+    forEachCellIn(world, w, [&](std::size_t i) { labels[i] = -1; });
   };
   // One engine per thread, reused across queries: its buffers are warm after the first query (the
   // steady state of EdgeArplace does not allocate).
@@ -253,14 +251,13 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     const auto relabel = [&](const Grid& grid, const std::vector<std::int16_t>& labels, const CellWindow& w,
                              std::vector<float>& best, std::vector<std::int16_t>& label) {
       const std::span<const float> v = grid.data();
-      for (int iy = w.iy0; iy < w.iy1; ++iy)
-        for (std::size_t i = world.linearIndex(w.ix0, iy), end = world.linearIndex(w.ix1, iy); i < end; ++i) {
-          const float c = weight * v[i];
-          if (c > best[i]) {
-            best[i] = c;
-            label[i] = labels[i];
-          }
+      forEachCellIn(world, w, [&](std::size_t i) {
+        const float c = weight * v[i];
+        if (c > best[i]) {
+          best[i] = c;
+          label[i] = labels[i];
         }
+      });
     };
     if (typeTouched) {
       addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability), typeWindow);

@@ -108,6 +108,19 @@ struct CellWindow {
   static CellWindow all(const GridGeometry& g) { return {0, 0, g.width, g.height}; }
 };
 
+/// Calls f(i) with the row-major index i of every cell of `window` clipped to `geometry`, row by
+/// row: the one loop of the windowed grid operations.
+template <class F>
+void forEachCellIn(const GridGeometry& geometry, const CellWindow& window, F&& f) {
+  const int ix0 = window.ix0 > 0 ? window.ix0 : 0, iy0 = window.iy0 > 0 ? window.iy0 : 0;
+  const int ix1 = window.ix1 < geometry.width ? window.ix1 : geometry.width;
+  const int iy1 = window.iy1 < geometry.height ? window.iy1 : geometry.height;
+  for (int iy = iy0; iy < iy1; ++iy)
+    for (std::size_t i = geometry.linearIndex(ix0, iy), end = i + static_cast<std::size_t>(ix1 > ix0 ? ix1 - ix0 : 0);
+         i < end; ++i)
+      f(i);
+}
+
 /// Sets the cells of `window` (clipped to the grid) to `value`.
 void fillWindow(Grid& grid, const CellWindow& window, float value);
 
