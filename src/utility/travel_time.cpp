@@ -227,7 +227,15 @@ void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, con
   out.startCell_ = *startCell;
   out.startYaw_ = normalizeAngle(start.yaw);
   constexpr float kInfF = std::numeric_limits<float>::infinity();
-  out.states_.assign(states, TravelTimeField::StateCost{kInf, kInfF, kInfF});
+  constexpr TravelTimeField::StateCost kUnreached{kInf, kInfF, kInfF};
+  if (out.tracked_ && out.states_.size() == states) {
+    for (const std::int32_t s : out.reached_) out.states_[static_cast<std::size_t>(s)] = kUnreached;
+  } else {
+    out.states_.assign(states, kUnreached);
+  }
+  out.reached_.clear();
+  out.tracked_ = true;
+  out.latestSettled_ = 0.0;
 
   // The mask with a frame of blocked cells: a move off the grid is a move into a blocked cell.
   const int pw = w + 2;
@@ -240,6 +248,7 @@ void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, con
   settled_ = 0;
   field_ = &out;
   width_ = w;
+  height_ = h;
   model_ = model;
 
   TravelTimeField::StateCost* const st = out.states_.data();
@@ -252,6 +261,7 @@ void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, con
     const std::int32_t s = static_cast<std::int32_t>(startLinear * kHeadingCount + k);
     const Turn turn = fastestTurn(out.startYaw_, headingYaw(k), model);
     st[s] = {turn.seconds, 0.0f, static_cast<float>(turn.radians)};
+    out.reached_.push_back(s);
     seeds[static_cast<std::size_t>(k)] = {turn.seconds, s, startPadded};
   }
   std::sort(seeds.begin(), seeds.end(), [](const QueueEntry& x, const QueueEntry& y) {
@@ -304,9 +314,11 @@ void TravelTimePlanner::search(double limitSeconds, TravelTimeField& out) {
   // the FIFO queue of one edge cost (settled time + that cost) are sorted too: the smallest queued
   // time is always at the front of one of the queues. This is Dijkstra's algorithm with O(1)
   // queue operations; stale entries (a state reached again faster) are skipped when popped.
+  std::vector<std::int32_t>& reached = out.reached_;
   const auto relax = [&](int queue, std::int32_t s, std::int32_t pc, double d, float m, float rad) {
     TravelTimeField::StateCost& t = st[s];
     if (!(d < t.seconds)) return;
+    if (t.seconds == kInf) reached.push_back(s);
     t = {d, m, rad};
     queues_[queue].push({d, s, pc});
   };
@@ -325,18 +337,24 @@ void TravelTimePlanner::search(double limitSeconds, TravelTimeField& out) {
       out.exactUpTo_ = kInf;  // every reachable state is settled
       return;
     }
+    const QueueEntry e = queues_[best].front();
+    // Stale: the state was reached faster after this entry was queued (relax() only queues
+    // strictly smaller times, so each state is popped current exactly once). Skipping it here
+    // settles the states in the same order as dropping stale fronts before choosing would; and
+    // skipping it before the limit is checked makes a run stop at the limit only while a state is
+    // left to settle (an exhausted search is complete at any limit, TravelTimeField::complete).
+    const TravelTimeField::StateCost cur = st[e.state];
+    if (e.seconds > cur.seconds) {
+      queues_[best].pop();
+      continue;
+    }
     if (bestSeconds > limitSeconds) {
       out.exactUpTo_ = limitSeconds;  // every queued time, hence every unsettled state, is later
       return;
     }
-    const QueueEntry e = queues_[best].front();
     queues_[best].pop();
-    // Stale: the state was reached faster after this entry was queued (relax() only queues
-    // strictly smaller times, so each state is popped current exactly once). Skipping it here
-    // settles the states in the same order as dropping stale fronts before choosing would.
-    const TravelTimeField::StateCost cur = st[e.state];
-    if (e.seconds > cur.seconds) continue;
     ++settled_;
+    out.latestSettled_ = cur.seconds;
     const std::int32_t s = e.state;
     const std::int32_t pc = e.paddedCell;
     const double d = cur.seconds;
@@ -360,6 +378,12 @@ void TravelTimePlanner::search(double limitSeconds, TravelTimeField& out) {
       relax(diagonal ? kBackwardDiagonalQueue : kBackwardStraightQueue, (c - offset[k]) * kHeadingCount + k,
             pc - paddedOffset[k], d + backward[k], cur.metres + len, cur.radians);
   }
+}
+
+bool TravelTimePlanner::blocked(int ix, int iy) const {
+  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return true;
+  const std::size_t pw = static_cast<std::size_t>(width_) + 2;
+  return blocked_[static_cast<std::size_t>(iy + 1) * pw + static_cast<std::size_t>(ix + 1)] != 0;
 }
 
 void TravelTimePlanner::Fifo::makeRoom() {

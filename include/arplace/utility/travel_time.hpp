@@ -150,6 +150,11 @@ class TravelTimeField {
   /// this time; every other state is later than it, and holds an upper bound or +inf.
   double exactUpTo() const { return exactUpTo_; }
   bool complete() const { return exactUpTo_ == std::numeric_limits<double>::infinity(); }
+  /// The time of the last state settled [s] (0 before any): for a complete field, the latest time
+  /// of any reachable state. A search stopped at a limit L is complete exactly when every
+  /// reachable state takes at most L, so a complete field with latestSettled() <= L is what a
+  /// search stopped at L gives, and any other field is not.
+  double latestSettled() const { return latestSettled_; }
 
   /// Times with the same final yaw in every cell [s] (+inf unreachable).
   Grid timeGrid(double yaw) const;
@@ -166,6 +171,7 @@ class TravelTimeField {
   Index2 startCell_ = Index2(-1, -1);
   double startYaw_ = 0.0;
   double exactUpTo_ = std::numeric_limits<double>::infinity();
+  double latestSettled_ = 0.0;
   // Per state (linearIndex(ix, iy) * 8 + k); the three costs of a state side by side (one cache
   // line holds half a cell's headings).
   struct StateCost {
@@ -174,6 +180,11 @@ class TravelTimeField {
     float radians;
   };
   std::vector<StateCost> states_;
+  // The states a search has given a finite time (each once, when first reached): every other state
+  // is +inf, so the next search into this field resets only these (a bounded search costs what it
+  // visits, not the grid). `tracked_` is false until a search has filled the field.
+  std::vector<std::int32_t> reached_;
+  bool tracked_ = false;
 };
 
 /// Dijkstra over cells x headings. Every edge of the lattice has one of six costs, so instead of a
@@ -183,7 +194,9 @@ class TravelTimeField {
 /// faster path are skipped when popped (lazy deletion), and the mask has a frame of blocked cells,
 /// so a move needs no bounds check. The queues (buffers as large as the search's front) and
 /// the mask copy are kept between runs: once warmed up on a grid of at most the same size, a run
-/// does not allocate (the output field's buffers are re-used too).
+/// does not allocate (the output field's buffers are re-used too). A run into a field of the same
+/// geometry resets only the states the previous run reached, so a run that stops early
+/// (computeUpTo) costs what it visits plus copying the mask, not 8 states per cell of the grid.
 class TravelTimePlanner {
  public:
   /// Computes the travel time from `start` (world pose) to every state of the grid of `blocked`
@@ -209,6 +222,9 @@ class TravelTimePlanner {
 
   /// States popped from the heap in the last run (settled states).
   std::size_t settledStates() const { return settled_; }
+  /// Whether cell (ix, iy) is blocked in the mask of the last run (cells outside the grid are):
+  /// no state of a blocked cell is ever reached, except the start cell's.
+  bool blocked(int ix, int iy) const;
 
  private:
   void search(double limitSeconds, TravelTimeField& out);
@@ -252,7 +268,7 @@ class TravelTimePlanner {
   std::size_t settled_ = 0;
   // The search of the last run (for resume()).
   const TravelTimeField* field_ = nullptr;
-  int width_ = 0;
+  int width_ = 0, height_ = 0;  // of the last run's grid (0 before any: every cell is blocked())
   MotionModel model_;
 };
 

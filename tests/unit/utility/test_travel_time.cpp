@@ -341,6 +341,46 @@ TEST(TravelTime, PlannerReuseGivesIdenticalResults) {
       for (int k = 0; k < 8; ++k) EXPECT_EQ(reused.seconds(x, y, k), fresh.seconds(x, y, k));
 }
 
+TEST(TravelTime, ABoundedRunIntoAReusedFieldResetsWhatTheLastRunReached) {
+  Grid blocked(centredLattice(30, 30));
+  for (int y = 5; y < 25; ++y) blocked.at(15, y) = 1.0f;
+  TravelTimePlanner planner;
+  TravelTimeField reused;
+  planner.compute(blocked, Pose2{1.2, 1.2, 0.0}, MotionModel{}, reused);  // complete, from the right
+  planner.computeUpTo(blocked, Pose2{0.2, 0.3, 1.0}, MotionModel{}, 6.0, reused);
+  TravelTimePlanner other;
+  TravelTimeField fresh;
+  other.computeUpTo(blocked, Pose2{0.2, 0.3, 1.0}, MotionModel{}, 6.0, fresh);
+  int reached = 0;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 30; ++x)
+      for (int k = 0; k < 8; ++k) {
+        ASSERT_EQ(reused.seconds(x, y, k), fresh.seconds(x, y, k)) << x << " " << y << " " << k;
+        reached += fresh.seconds(x, y, k) < kInf ? 1 : 0;
+      }
+  EXPECT_GT(reached, 0);
+  EXPECT_LT(reached, 30 * 30 * 8 / 4);  // the second run reached a small part only
+  EXPECT_EQ(planner.settledStates(), other.settledStates());
+}
+
+TEST(TravelTime, ARunStopsAtItsLimitOnlyWhileAStateIsLeftToSettle) {
+  const Grid free(centredLattice(8, 6));
+  const TravelTimeField full = computeTravelTime(free, Pose2{0.1, 0.1, 0.0});
+  ASSERT_TRUE(full.complete());
+  const double latest = full.latestSettled();
+  EXPECT_GT(latest, 0.0);
+  for (int y = 0; y < 6; ++y)
+    for (int x = 0; x < 8; ++x)
+      for (int k = 0; k < 8; ++k) EXPECT_LE(full.seconds(x, y, k), latest);
+  TravelTimePlanner planner;
+  TravelTimeField part;
+  planner.computeUpTo(free, Pose2{0.1, 0.1, 0.0}, MotionModel{}, latest, part);
+  EXPECT_TRUE(part.complete());  // exhausted at the latest time: complete, as the field of compute()
+  planner.computeUpTo(free, Pose2{0.1, 0.1, 0.0}, MotionModel{}, 0.5 * latest, part);
+  EXPECT_FALSE(part.complete());
+  EXPECT_LE(part.latestSettled(), 0.5 * latest);
+}
+
 TEST(TravelTime, BoundedRunsAreExactUpToTheirLimitAndResumeToTheCompleteField) {
   std::mt19937 rng(11);
   std::bernoulli_distribution obstacle(0.06);
