@@ -296,7 +296,9 @@ const SessionResult& applyStep(DemoState& s, const fs::path& file) {
   const Scene scene = io::loadScene(file);
   if (!s.session) {
     s.catalog = io::loadCatalog(io::modelsDirectory(scene, file));
-    s.session.emplace(scene, s.catalog);
+    SessionOptions options;
+    options.completeTravel = true;  // the utility pictures show every cell
+    s.session.emplace(scene, s.catalog, options);
   } else {
     s.session->applyScene(scene);
   }

@@ -176,6 +176,8 @@ int runQuery(const QueryArgs& args) {
   options.diagnose = !args.noDiagnosis;
   options.repellerOptions.radius = args.repellerRadius;
   options.plans = args.plans;
+  // The utility picture and the utility and travel-time maps show every cell.
+  options.completeTravel = !args.png.empty() || !args.rosMap.empty() || !args.layers.empty();
   QueryAnswer answer = answerQuery(scene, catalog, names, world, options);
   QueryReport& report = answer.report;
   if (!report.utilityNote.empty()) std::cerr << "arplace: warning: " << report.utilityNote << '\n';

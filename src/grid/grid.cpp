@@ -174,6 +174,29 @@ CellWindow CellWindow::unite(const CellWindow& other) const {
   return {std::min(ix0, other.ix0), std::min(iy0, other.iy0), std::max(ix1, other.ix1), std::max(iy1, other.iy1)};
 }
 
+CellWindow supportWindow(const Grid& grid) {
+  const int w = grid.width();
+  const int h = grid.height();
+  const std::span<const float> d = grid.data();
+  CellWindow out{w, h, 0, 0};
+  for (int iy = 0; iy < h; ++iy) {
+    const float* row = d.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(w);
+    int first = -1, last = -1;
+    for (int ix = 0; ix < w; ++ix)
+      if (row[ix] > 0.0f) {
+        if (first < 0) first = ix;
+        last = ix;
+      }
+    if (first < 0) continue;
+    out.ix0 = std::min(out.ix0, first);
+    out.ix1 = std::max(out.ix1, last + 1);
+    out.iy0 = std::min(out.iy0, iy);
+    out.iy1 = iy + 1;
+  }
+  if (out.empty()) return {};
+  return out;
+}
+
 void fillWindow(Grid& grid, const CellWindow& window, float value) {
   float* g = grid.data().data();
   forEachCellIn(grid.geometry(), window, [&](std::size_t i) { g[i] = value; });

@@ -51,6 +51,7 @@ SessionOptions sessionOptionsFor(const std::vector<std::string>& objects, const 
   s.utility = options.utility;
   s.plans = options.plans;
   s.keepLayers = keepLayers;
+  s.completeTravel = options.completeTravel;
   return s;
 }
 

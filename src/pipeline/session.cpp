@@ -3,6 +3,7 @@
 #include "arplace/base/clock.hpp"
 #include "arplace/base/error.hpp"
 #include "arplace/utility/passability.hpp"
+#include "arplace/utility/travel_search.hpp"
 #include "stage.hpp"
 
 #include <algorithm>
@@ -155,7 +156,7 @@ struct RepellerValue {
 
 struct TravelValue {
   bool known = false;    // the robot is inside the world grid and the utility is on
-  TravelTimeField field;
+  TravelTimeSearch* search = nullptr;  // the robot's search (Session::State::robotSearch) when known
 };
 
 struct ObjectPlaceValue {
@@ -228,7 +229,10 @@ struct Session::State {
   Stage<CombinedValue> pairCombined;
   Stage<Grid> blocked;
   Stage<TravelValue> travel;
-  TravelTimePlanner planner;
+  // The robot's travel-time search: started by the travel stage, driven further by the places and
+  // plans as far as their choices need (travel_search.hpp), complete with options.completeTravel.
+  TravelTimeSearch robotSearch;
+  std::size_t robotSettledBefore = 0;  // its settled states when the refresh in progress began
   Stage<PairPlaceValue> pairPlace;
   Stage<BothPlaceGrid> both;
   Stage<std::optional<TwoObjectPlans>> plans;
@@ -276,6 +280,9 @@ struct Session::State {
     }
   }
 
+
+  // Whether the robot's search is complete (SessionOptions::completeTravel, completeTravelCells).
+  bool completeTravel() const { return options.completeTravel || world.cellCount() <= options.completeTravelCells; }
 
   bool wantsPlace(const std::string& name) const {
     if (!options.places) return true;
@@ -400,21 +407,37 @@ struct Session::State {
     const Grid& mask = blockedGrid();
     run(travel, {blocked.version(), robotPose.version()}, &SessionCounters::travelTime, "travel_time",
         [&](TravelValue& v) {
-          planner.compute(mask, scene.robot.pose, options.motion, v.field);
-          settledThisRefresh += planner.settledStates();
+          robotSearch.start(mask, scene.robot.pose, options.motion);
+          robotSettledBefore = 0;
+          if (completeTravel()) robotSearch.complete();
           v.known = true;
+          v.search = &robotSearch;
         });
     return travel.value;
   }
 
   // The utility grids and both choices of a final grid when the travel time is known (else no
   // grids and no choices), and the cell the place is: chosenCell.
+  // With a bounded search the choices are made by the search (the complete field's, bit for bit) and
+  // the grids hold the cells of the probability's support reached by the limit the choices needed
+  // (the same limit however far other questions drove the search).
   std::optional<std::size_t> evaluatePlace(const TravelValue& t, const Grid& probability, const Grid& requiredYaw,
                                            UtilityGrids& grids, PlaceChoice& byUtility, PlaceChoice& byProbability) {
-    if (t.known) {
-      evaluateUtilityInto(t.field, probability, requiredYaw, scene.task, options.energy, grids);
+    if (t.known && completeTravel()) {
+      evaluateUtilityInto(t.search->field(), probability, requiredYaw, scene.task, options.energy, grids);
       byUtility = grids.byUtility;
       byProbability = grids.byProbability;
+    } else if (t.known) {
+      TravelTimeSearch& search = *t.search;
+      double limit = 0.0;
+      byUtility = search.bestByUtility(probability, requiredYaw, scene.task, options.energy, &limit);
+      byProbability = search.bestByProbability(probability, requiredYaw, scene.task, options.energy);
+      if (byProbability.found && byProbability.seconds < kInf) limit = std::max(limit, byProbability.seconds);
+      search.searchUpTo(limit);
+      utilityGridsWithin(search.field(), probability, requiredYaw, scene.task, options.energy, limit,
+                         supportWindow(probability), grids);
+      grids.byUtility = byUtility;
+      grids.byProbability = byProbability;
     } else {
       grids = {};
     }
@@ -525,7 +548,7 @@ struct Session::State {
           w.task = scene.task;
           w.motion = options.motion;
           w.energy = options.energy;
-          v = evaluatePlans(w, first, second, b, &t.field, &planner, &planFields);
+          v = evaluatePlans(w, first, second, b, t.search, &planFields);
           if (v) settledThisRefresh += v->statesSettled;
         });
     return plans.value;
@@ -536,6 +559,7 @@ struct Session::State {
     const auto start = Clock::now();
     counting = {};
     settledThisRefresh = 0;
+    robotSettledBefore = robotSearch.started() ? robotSearch.settledStates() : 0;
     stageMs = {{"arplaces", 0.0},    {"obstacles", 0.0}, {"repeller", 0.0}, {"two_objects", 0.0},
                {"travel_time", 0.0}, {"utility", 0.0},   {"plans", 0.0}};
     // The grids every result shows, also when no place needs them.
@@ -554,6 +578,7 @@ struct Session::State {
     result.recomputed = counting;
     result.refreshMs = msSince(start);
     result.stageMs = stageMs;
+    if (robotSearch.started()) settledThisRefresh += robotSearch.settledStates() - robotSettledBefore;
     result.statesSettled = settledThisRefresh;
     last = counting;
     total += counting;
@@ -944,7 +969,7 @@ const Grid& Session::occupancy() const { return s_->occupancy.value; }
 const Grid& Session::repellerFactor() const { return s_->repeller.value.grid; }
 const Grid& Session::blocked() const { return s_->blocked.value; }
 const TravelTimeField* Session::travelField() const {
-  return s_->travel.value.known ? &s_->travel.value.field : nullptr;
+  return s_->travel.value.known ? &s_->robotSearch.field() : nullptr;
 }
 
 }  // namespace arplace

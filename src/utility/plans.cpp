@@ -3,6 +3,7 @@
 #include "arplace/base/error.hpp"
 #include "arplace/place/obstacles.hpp"
 #include "arplace/utility/passability.hpp"
+#include "arplace/utility/travel_search.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -76,6 +77,8 @@ bool sameMotion(const MotionModel& a, const MotionModel& b) {
 
 // The cache's bookkeeping (a friend of PlanFieldCache).
 struct PlanFieldAccess {
+  using Search = std::shared_ptr<TravelTimeSearch>;
+
   // Empties the cache unless it was filled for this mask, motion model and put-down pose.
   static void prepare(PlanFieldCache& c, const PlanWorld& w) {
     const std::span<const float> mask = w.blocked.data();
@@ -91,33 +94,27 @@ struct PlanFieldAccess {
     c.putDown_ = w.putDown;
   }
 
-  // The field from `start` if the cache holds one (complete or not), else null.
-  static std::shared_ptr<const TravelTimeField> lookup(PlanFieldCache& c, const Pose2& start) {
+  // The search from `start` if the cache holds one (however far it went), else null.
+  static Search lookup(PlanFieldCache& c, const Pose2& start) {
     for (const PlanFieldCache::Entry& e : c.fromPlaces_)
-      if (samePose(e.start, start)) return e.field;
+      if (samePose(e.start, start)) return e.search;
     return nullptr;
   }
 
-  // Keeps `f` as the field from `start` (replacing one from the same start; the oldest goes when full).
-  static void store(PlanFieldCache& c, const Pose2& start, std::shared_ptr<TravelTimeField> f) {
+  // Keeps `f` as the search from `start` (the oldest goes when full).
+  static void store(PlanFieldCache& c, const Pose2& start, Search f) {
     if (c.capacity_ == 0) return;
-    for (PlanFieldCache::Entry& e : c.fromPlaces_)
-      if (samePose(e.start, start)) {
-        c.recycle(std::move(e.field));
-        e.field = std::move(f);
-        return;
-      }
     if (c.fromPlaces_.size() >= c.capacity_) {
-      c.recycle(std::move(c.fromPlaces_.front().field));
+      c.recycle(std::move(c.fromPlaces_.front().search));
       c.fromPlaces_.erase(c.fromPlaces_.begin());
     }
     c.fromPlaces_.push_back({start, std::move(f)});
   }
 
-  // A field to run into: a spare one (its buffers already allocated) or a new one.
-  static std::shared_ptr<TravelTimeField> acquire(PlanFieldCache& c) {
-    if (c.spare_.empty()) return std::make_shared<TravelTimeField>();
-    std::shared_ptr<TravelTimeField> f = std::move(c.spare_.back());
+  // A search to run: a spare one (its buffers already allocated) or a new one.
+  static Search acquire(PlanFieldCache& c) {
+    if (c.spare_.empty()) return std::make_shared<TravelTimeSearch>();
+    Search f = std::move(c.spare_.back());
     c.spare_.pop_back();
     return f;
   }
@@ -125,15 +122,15 @@ struct PlanFieldAccess {
   static void count(PlanFieldCache& c, bool hit) { ++(hit ? c.hits_ : c.misses_); }
 
   template <class Make>
-  static std::shared_ptr<TravelTimeField> putDown(PlanFieldCache& c, bool backwards, Make&& make) {
-    std::shared_ptr<TravelTimeField>& slot = backwards ? c.toPutDown_ : c.fromPutDown_;
+  static Search putDown(PlanFieldCache& c, bool backwards, Make&& make) {
+    Search& slot = backwards ? c.toPutDown_ : c.fromPutDown_;
     count(c, slot != nullptr);
     if (!slot) slot = make();
     return slot;
   }
 };
 
-void PlanFieldCache::recycle(std::shared_ptr<TravelTimeField>&& f) {
+void PlanFieldCache::recycle(std::shared_ptr<TravelTimeSearch>&& f) {
   if (f && f.use_count() == 1 && spare_.size() < capacity_ + 2) spare_.push_back(std::move(f));
   f.reset();
 }
@@ -143,7 +140,7 @@ void PlanFieldCache::clear() {
   blocked_.clear();
   recycle(std::move(toPutDown_));
   recycle(std::move(fromPutDown_));
-  for (Entry& e : fromPlaces_) recycle(std::move(e.field));
+  for (Entry& e : fromPlaces_) recycle(std::move(e.search));
   fromPlaces_.clear();
 }
 
@@ -154,153 +151,92 @@ std::size_t PlanFieldCache::size() const {
 namespace {
 
 struct Evaluator {
-  Evaluator(const PlanWorld& w, TravelTimePlanner& p) : world(w), planner(p) {}
+  explicit Evaluator(const PlanWorld& w) : world(w) {}
 
   const PlanWorld& world;
-  TravelTimePlanner& planner;
   PlanFieldCache* cache = nullptr;
   int runs = 0;
-  std::size_t settled = 0;  // states the runs settled
-  const TravelTimeField* fromRobot = nullptr;
-  std::shared_ptr<const TravelTimeField> toPutDownField;    // reversed model, started at the put-down pose
-  std::shared_ptr<const TravelTimeField> fromPutDownField;  // = toPutDownField when the model is its own reversal
-  const TravelTimeField* toPutDown = nullptr;
-  const TravelTimeField* fromPutDown = nullptr;
+  // Searches this evaluation used, each counted once with the states it had settled before.
+  std::vector<std::pair<const TravelTimeSearch*, std::size_t>> used;
+  TravelTimeSearch* fromRobot = nullptr;
+  std::shared_ptr<TravelTimeSearch> toPutDownSearch;    // reversed model, started at the put-down pose
+  std::shared_ptr<TravelTimeSearch> fromPutDownSearch;  // = toPutDownSearch when the model is its own reversal
+  TravelTimeSearch* toPutDown = nullptr;
+  TravelTimeSearch* fromPutDown = nullptr;
   bool putDownBlocked = false;
   Index2 putDownCell = Index2(-1, -1);
 
-  std::shared_ptr<TravelTimeField> newField() {
-    return cache != nullptr ? PlanFieldAccess::acquire(*cache) : std::make_shared<TravelTimeField>();
+  const TravelTimeSearch* givenRobot = nullptr;  // the caller's robot search: not counted
+  // Remembers `s` (and the states it had settled) the first time this evaluation uses it.
+  void use(const TravelTimeSearch& s) {
+    if (&s == givenRobot) return;
+    for (const auto& u : used)
+      if (u.first == &s) return;
+    used.emplace_back(&s, s.settledStates());
+  }
+  // States settled by the searches this evaluation used, since it first used them.
+  std::size_t settled() const {
+    std::size_t n = 0;
+    for (const auto& [s, before] : used) n += s->settledStates() - before;
+    return n;
   }
 
-  std::shared_ptr<TravelTimeField> run(const Pose2& start, const MotionModel& model) {
-    std::shared_ptr<TravelTimeField> f = newField();
-    planner.compute(world.blocked, start, model, *f);
+  std::shared_ptr<TravelTimeSearch> newSearch(const Pose2& start, const MotionModel& model) {
+    std::shared_ptr<TravelTimeSearch> f =
+        cache != nullptr ? PlanFieldAccess::acquire(*cache) : std::make_shared<TravelTimeSearch>();
+    f->start(world.blocked, start, model);
     ++runs;
-    settled += planner.settledStates();
+    use(*f);
     return f;
   }
 
-  // A complete forward run from a grasp place (from the cache when it holds one from that pose).
-  std::shared_ptr<const TravelTimeField> runFromPlace(const Pose2& start) {
+  // The search from a grasp place (from the cache when it holds one from that pose).
+  std::shared_ptr<TravelTimeSearch> searchFromPlace(const Pose2& start) {
     if (cache != nullptr) {
-      std::shared_ptr<const TravelTimeField> f = PlanFieldAccess::lookup(*cache, start);
-      PlanFieldAccess::count(*cache, f && f->complete());
-      if (f && f->complete()) return f;
-    }
-    std::shared_ptr<TravelTimeField> f = run(start, world.motion);
-    if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
-    return f;
-  }
-
-  // Is `c`, chosen on a field exact up to `limit`, the choice a complete field would give? A cell
-  // whose cost on the field is later than the limit truly is (its cost is exact, or an upper bound
-  // of a later time), so its u < pLater w_S - w_T limit, pLater the highest p of those cells (in the
-  // roundings of bestByUtilityFrom: t >= float(limit), the double products and difference are
-  // monotonic in p and t, and the energy term only lowers u).
-  // When the chosen cell is exact and beats that bound, no later cell can beat or tie it.
-  // The double utility `c` was chosen by (its `utility` is the float the grid holds).
-  double exactUtility(const PlaceChoice& c) const {
-    return cellUtility(c.p, c.seconds, c.joules, world.task, world.energy);
-  }
-
-  bool certified(const PlaceChoice& c, const GraspPlaceGrid& g, const TravelTimeField& field, double pLater) const {
-    if (field.complete() || pLater == 0.0) return true;
-    if (!c.found || !(world.task.wTime > 0.0)) return false;
-    const double yaw = g.requiredYaw.at(c.ix, c.iy);
-    const TravelCost exact = std::isnan(yaw) ? field.costAnyYaw(c.ix, c.iy) : field.costTo(c.ix, c.iy, yaw);
-    if (!(exact.seconds <= field.exactUpTo())) return false;
-    const double limit = static_cast<float>(field.exactUpTo());
-    double bound = pLater * world.task.wSuccess;  // the operations of utility.cpp's utilityUnchecked
-    bound -= world.task.wTime * limit;
-    return exactUtility(c) > bound;
-  }
-
-  PlaceChoice chooseOn(const GraspPlaceGrid& g, const TravelTimeField& field, double& pLater) const {
-    return bestByUtilityFrom(field, g.probability, g.requiredYaw, world.task, world.energy, pLater);
-  }
-
-  // The utility-best cell of `g` seen from the grasp place `start`, and the field it was chosen on.
-  // The Dijkstra run from the place goes only as far as certified() needs (typically a fraction of
-  // the grid), resumed with a later limit when the best cell so far is not yet certain; the choice
-  // is the one a complete run gives, bit for bit.
-  //
-  // Branch and bound: with `giveUpBelow` finite the caller needs the choice only if its plan can
-  // reach that utility, the plan's utility being at most `planOffset` + the chosen cell's utility
-  // (oneAfterOther). When no cell, found or later, can lift it there, the search stops and the
-  // result is null (`c` not found).
-  std::shared_ptr<const TravelTimeField> chooseFromPlace(const Pose2& start, const GraspPlaceGrid& g, PlaceChoice& c,
-                                                         double giveUpBelow = -kInf, double planOffset = 0.0) {
-    double pLater = 0.0;
-    const double wT = world.task.wTime;
-    const auto hopeless = [&](const TravelTimeField& f) {
-      if (!(giveUpBelow > -kInf) || !(wT > 0.0)) return false;
-      const double later = pLater > 0.0 ? pLater * world.task.wSuccess - wT * f.exactUpTo() : -kInf;
-      const double best = std::max(c.found ? exactUtility(c) : -kInf, later);
-      return planOffset + best < giveUpBelow - 1e-3;  // a margin far above the roundings of u
-    };
-    if (cache != nullptr) {
-      std::shared_ptr<const TravelTimeField> f = PlanFieldAccess::lookup(*cache, start);
+      std::shared_ptr<TravelTimeSearch> f = PlanFieldAccess::lookup(*cache, start);
+      PlanFieldAccess::count(*cache, f != nullptr);
       if (f) {
-        c = chooseOn(g, *f, pLater);
-        const bool hit = certified(c, g, *f, pLater) || hopeless(*f);
-        PlanFieldAccess::count(*cache, hit);
-        if (hit && !certified(c, g, *f, pLater)) {
-          c = PlaceChoice{};
-          return nullptr;
-        }
-        if (hit) return f;
-      } else {
-        PlanFieldAccess::count(*cache, false);
+        use(*f);
+        return f;
       }
     }
-    constexpr double kFirstLimit = 20.0;  // [s]; later limits follow from the bound
-    double limit = wT > 0.0 ? kFirstLimit : kInf;
-    std::shared_ptr<TravelTimeField> f = newField();
-    planner.computeUpTo(world.blocked, start, world.motion, limit, *f);
-    ++runs;
-    while (true) {
-      c = chooseOn(g, *f, pLater);
-      if (certified(c, g, *f, pLater)) break;
-      if (hopeless(*f)) {
-        settled += planner.settledStates();
-        if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
-        c = PlaceChoice{};
-        return nullptr;
-      }
-      // The limit at which the best cell so far would beat the bound (with a second of margin),
-      // but at least a quarter beyond the last one (a few resumes at most), or twice the last
-      // limit while no cell is found.
-      const double needed = (pLater * world.task.wSuccess - exactUtility(c)) / wT + 1.0;
-      limit = c.found ? std::max(1.25 * limit, needed) : 2.0 * limit;
-      planner.resume(limit, *f);
-    }
-    settled += planner.settledStates();
+    std::shared_ptr<TravelTimeSearch> f = newSearch(start, world.motion);
     if (cache != nullptr) PlanFieldAccess::store(*cache, start, f);
     return f;
   }
 
-  // The utility-best cell of `g` seen from the start of `field` (eq. 6.1 with the task weights),
-  // visiting only the cells with p > 0.
-  PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, const TravelTimeField& field) const {
-    return bestByUtilityFrom(field, probability, requiredYaw, world.task, world.energy);
+  // The utility-best cell of `g` seen from the start of `search` (eq. 6.1 with the task weights),
+  // searched only as far as the choice needs (travel_search.hpp). With a finite `giveUpBelow` the
+  // caller needs the choice only if its plan can reach that utility, the plan's utility being at
+  // most `planOffset` + the chosen cell's utility; when no cell can lift it there, the result is
+  // not found and `hopeless` is set.
+  PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, TravelTimeSearch& search,
+                     double giveUpBelow = -kInf, double planOffset = 0.0, bool* hopeless = nullptr) {
+    use(search);
+    return search.bestByUtility(probability, requiredYaw, world.task, world.energy, nullptr, giveUpBelow, planOffset,
+                                hopeless);
+  }
+
+  TravelCost costFrom(TravelTimeSearch& search, int ix, int iy, double yaw) {
+    use(search);
+    return search.costTo(ix, iy, yaw);
   }
 
   // The leg from a grasp place to the put-down pose.
   TravelCost legToPutDown(int ix, int iy, double yaw) {
     const bool originBlocked = world.blocked.at(ix, iy) > 0.5f;
-    if (!putDownBlocked && !originBlocked) return toPutDown->costTo(ix, iy, yaw);
-    // The reversal is exact only between passable cells: run forwards from the place.
+    if (!putDownBlocked && !originBlocked) return costFrom(*toPutDown, ix, iy, yaw);
+    // The reversal is exact only between passable cells: search forwards from the place.
     const Vector2 c = world.blocked.geometry().cellCentre(ix, iy);
-    const std::shared_ptr<const TravelTimeField> f = runFromPlace(Pose2{c.x(), c.y(), yaw});
-    return f->costTo(world.putDown.translation(), world.putDown.yaw);
+    const std::shared_ptr<TravelTimeSearch> f = searchFromPlace(Pose2{c.x(), c.y(), yaw});
+    return costFrom(*f, putDownCell.x(), putDownCell.y(), world.putDown.yaw);
   }
 
   double legJoules(const PlanStep& s) const {
     return world.energy.joulesPerMetre * s.driveMetres + world.energy.joulesPerRadian * s.driveRadians;
   }
 
-  PlanStep graspStep(const PlaceChoice& c, const TravelTimeField& from, int object, Arm arm) const {
+  PlanStep graspStep(const PlaceChoice& c, TravelTimeSearch& from, int object, Arm arm) {
     PlanStep s;
     s.kind = PlanStepKind::Grasp;
     s.objects = {object};
@@ -310,7 +246,7 @@ struct Evaluator {
     s.ix = c.ix;
     s.iy = c.iy;
     s.utility = c.utility;
-    const TravelCost cost = from.costTo(c.ix, c.iy, c.yaw);
+    const TravelCost cost = costFrom(from, c.ix, c.iy, c.yaw);
     s.driveSeconds = cost.seconds;
     s.driveMetres = cost.metres;
     s.driveRadians = cost.radians;
@@ -395,11 +331,11 @@ struct Evaluator {
   // An upper bound of u(C or D) once the first place c1 is known: the second grasp at most as
   // likely as the best cell of its grid, the two remaining legs at least as long as driving from c1
   // straight to the put-down pose (a concatenated path is a path), energy at least the handling.
-  double oneAfterOtherBound(const PlaceChoice& c1, const GraspPlaceGrid& gb) const {
+  double oneAfterOtherBound(const PlaceChoice& c1, const GraspPlaceGrid& gb) {
     const double p2 = std::max(0.0, static_cast<double>(argmax(gb.probability).value));
-    const double t1 = fromRobot->costTo(c1.ix, c1.iy, c1.yaw).seconds;
+    const double t1 = costFrom(*fromRobot, c1.ix, c1.iy, c1.yaw).seconds;
     const bool exact = !putDownBlocked && !(world.blocked.at(c1.ix, c1.iy) > 0.5f);
-    const double rest = exact ? toPutDown->costTo(c1.ix, c1.iy, c1.yaw).seconds : 0.0;
+    const double rest = exact ? costFrom(*toPutDown, c1.ix, c1.iy, c1.yaw).seconds : 0.0;
     const double joules = 4.0 * world.energy.graspJoules;
     return planUtility(c1.p, p2, t1 + rest + 3.0 * world.task.manipulationSeconds, joules, world.task, world.energy);
   }
@@ -417,12 +353,13 @@ struct Evaluator {
     if (!c1.found) return infeasible(kind, noPlace(a.byArm(firstArm).probability, "to grasp " + a.name + " (" + arms + ")"));
     PlaceChoice c2;
     // u(plan) <= p1 w_S - w_T (t1 + 3 manipulations) + u(c2): the remaining legs and energy only lower it.
-    const double t1 = fromRobot->costTo(c1.ix, c1.iy, c1.yaw).seconds;
+    const double t1 = costFrom(*fromRobot, c1.ix, c1.iy, c1.yaw).seconds;
     const double planOffset = c1.p * world.task.wSuccess - world.task.wTime * (t1 + 3.0 * world.task.manipulationSeconds);
-    const std::shared_ptr<const TravelTimeField> field1 =
-        chooseFromPlace(Pose2{c1.x, c1.y, c1.yaw}, gb, c2, rival, planOffset);
-    if (!field1) return infeasible(kind, "dominated");
-    const TravelTimeField& from1 = *field1;
+    const std::shared_ptr<TravelTimeSearch> field1 = searchFromPlace(Pose2{c1.x, c1.y, c1.yaw});
+    bool hopeless = false;
+    c2 = choose(gb.probability, gb.requiredYaw, *field1, rival, planOffset, &hopeless);
+    if (hopeless) return infeasible(kind, "dominated");
+    TravelTimeSearch& from1 = *field1;
     if (!c2.found)
       return infeasible(kind, noPlace(gb.probability, "to grasp " + b.name + " after " + a.name + " (" + arms + ")"));
     PlanEvaluation e;
@@ -672,8 +609,7 @@ std::optional<PlanKind> selectByThreshold(const std::array<PlanEvaluation, kPlan
 }
 
 TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
-                             const BothPlaceGrid& both, const TravelTimeField* fromRobot, TravelTimePlanner* planner,
-                             PlanFieldCache* cache) {
+                             const BothPlaceGrid& both, TravelTimeSearch* fromRobot, PlanFieldCache* cache) {
   const auto start = std::chrono::steady_clock::now();
   const GridGeometry& geo = world.blocked.geometry();
   requirePlanObject(first, geo);
@@ -691,31 +627,34 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
                        "the put-down pose (" + std::to_string(world.putDown.x) + ", " + std::to_string(world.putDown.y) +
                            ") must be finite and inside the grid");
   if (fromRobot != nullptr) {
-    ARPLACE_REQUIRE(fromRobot->geometry() == geo, "the robot's travel-time field must match the world grid");
+    ARPLACE_REQUIRE(fromRobot->started() && fromRobot->field().geometry() == geo,
+                    "the robot's travel-time search must be started on the world grid");
   }
 
-  TravelTimePlanner localPlanner;
-  Evaluator ev(world, planner != nullptr ? *planner : localPlanner);
+  Evaluator ev(world);
   ev.cache = cache;
   if (cache != nullptr) PlanFieldAccess::prepare(*cache, world);
-  std::shared_ptr<const TravelTimeField> robotField;
+  std::shared_ptr<TravelTimeSearch> robotSearch;
+  ev.givenRobot = fromRobot;
   if (fromRobot == nullptr) {
-    robotField = ev.run(world.robot, world.motion);
-    fromRobot = robotField.get();
+    robotSearch = ev.newSearch(world.robot, world.motion);
+    fromRobot = robotSearch.get();
   }
   ev.fromRobot = fromRobot;
-  // Driving from the put-down pose (A, B) and to it (every plan): one run when the model is its
+  // Driving from the put-down pose (A, B) and to it (every plan): one search when the model is its
   // own reversal (equal forward and backward speeds and equal turn speeds, as the B21r's).
   const MotionModel back = reversed(world.motion);
-  const auto putDownRun = [&](bool backwards) {
-    const auto make = [&] { return ev.run(world.putDown, backwards ? back : world.motion); };
-    return cache != nullptr ? PlanFieldAccess::putDown(*cache, backwards, make) : make();
+  const auto putDownSearch = [&](bool backwards) {
+    const auto make = [&] { return ev.newSearch(world.putDown, backwards ? back : world.motion); };
+    std::shared_ptr<TravelTimeSearch> f = cache != nullptr ? PlanFieldAccess::putDown(*cache, backwards, make) : make();
+    ev.use(*f);
+    return f;
   };
-  ev.toPutDownField = putDownRun(true);
+  ev.toPutDownSearch = putDownSearch(true);
   const bool symmetric = sameMotion(back, world.motion);
-  ev.fromPutDownField = symmetric ? ev.toPutDownField : putDownRun(false);
-  ev.toPutDown = ev.toPutDownField.get();
-  ev.fromPutDown = ev.fromPutDownField.get();
+  ev.fromPutDownSearch = symmetric ? ev.toPutDownSearch : putDownSearch(false);
+  ev.toPutDown = ev.toPutDownSearch.get();
+  ev.fromPutDown = ev.fromPutDownSearch.get();
   ev.putDownCell = *geo.cellOf(world.putDown.translation());
   ev.putDownBlocked = world.blocked.at(ev.putDownCell(0), ev.putDownCell(1)) > 0.5f;
 
@@ -735,7 +674,7 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
     if (p.feasible && (!out.best || p.utility > plans[static_cast<std::size_t>(*out.best)].utility)) out.best = p.kind;
   out.byThreshold = selectByThreshold(plans, out.twoObjectP, out.threshold);
   out.dijkstraRuns = ev.runs;
-  out.statesSettled = ev.settled;
+  out.statesSettled = ev.settled();
   out.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -90,6 +90,37 @@ std::size_t breakTies(const Grid& probability, float level, const std::vector<Ti
   return tied[best].index;
 }
 
+// The output grids of evaluateUtilityInto and utilityGridsWithin, written one cell at a time in
+// the float roundings of costGridsInto, energyGrid and utilityGrid.
+struct CellWriter {
+  float* seconds;
+  float* metres;
+  float* radians;
+  float* joules;
+  float* utility;
+  const float* p;
+  const TaskWeights& weights;
+  const EnergyModel& energy;
+
+  CellWriter(UtilityGrids& out, const Grid& probability, const TaskWeights& w, const EnergyModel& e)
+      : seconds(out.costs.seconds.data().data()), metres(out.costs.metres.data().data()),
+        radians(out.costs.radians.data().data()), joules(out.joules.data().data()),
+        utility(out.utility.data().data()), p(probability.data().data()), weights(w), energy(e) {}
+
+  // Writes cell i with cost c; returns its utility in double (as the choices compare it).
+  double write(std::size_t i, const TravelCost& c) const {
+    const float t = static_cast<float>(c.seconds);
+    seconds[i] = t;
+    metres[i] = static_cast<float>(c.metres);
+    radians[i] = static_cast<float>(c.radians);
+    const float e = static_cast<float>(placeEnergy(TravelCost{t, metres[i], radians[i]}, energy));
+    joules[i] = e;
+    const double u = utilityUnchecked(p[i], t, e, weights, energy.chargeWatts);
+    utility[i] = static_cast<float>(u);
+    return u;
+  }
+};
+
 }  // namespace
 
 void validateEnergyModel(const EnergyModel& model, std::string_view source) {
@@ -173,13 +204,15 @@ PlaceChoice bestByUtility(const Grid& probability, const Grid& seconds, const Gr
 PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
                               const TaskWeights& weights, const EnergyModel& energy) {
   double unused = 0.0;
-  return bestByUtilityFrom(field, probability, requiredYaw, weights, energy, unused);
+  return bestByUtilityWithin(field, probability, requiredYaw, weights, energy, field.exactUpTo(),
+                             CellWindow::all(probability.geometry()), unused);
 }
 
-PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
-                              const TaskWeights& weights, const EnergyModel& energy, double& pMaxLater) {
+PlaceChoice bestByUtilityWithin(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                                const TaskWeights& weights, const EnergyModel& energy, double limit,
+                                const CellWindow& window, double& pMaxLater, const TravelTimePlanner* planner) {
   pMaxLater = 0.0;
-  const double exactUpTo = field.exactUpTo();
+  ARPLACE_REQUIRE(!(limit > field.exactUpTo()), "the limit must not exceed the field's searched time");
   requireWeights(weights);
   requireSame(probability, requiredYaw, "probability and required-yaw grids must have the same geometry");
   ARPLACE_REQUIRE(field.geometry() == probability.geometry(), "travel-time field and probability grid must match");
@@ -197,15 +230,24 @@ PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probabil
   double bu = 0.0;
   float bp = 0.0f;
   const int w = probability.width();
+  const int ix0 = std::max(0, window.ix0), ix1 = std::min(w, window.ix1);
+  const int iy0 = std::max(0, window.iy0), iy1 = std::min(probability.height(), window.iy1);
   FinalTurnsCache turns(field);
-  for (int iy = 0; iy < probability.height(); ++iy) {
-    for (int ix = 0; ix < w; ++ix) {
+  for (int iy = iy0; iy < iy1; ++iy) {
+    for (int ix = ix0; ix < ix1; ++ix) {
       const float p = probability.at(ix, iy);
       if (!(p > 0.0f)) continue;
       const float yaw = requiredYaw.at(ix, iy);
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
       const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns(yaw));
-      if (!(c.seconds <= exactUpTo)) pMaxLater = std::max(pMaxLater, static_cast<double>(p));
+      if (!(c.seconds <= limit)) {
+        // Not reached by the limit: its cost is an upper bound or +inf, its utility unknown, unless
+        // it is blocked (never reached).
+        const bool unreachable = planner != nullptr && !(c.seconds < kInf) && planner->blocked(ix, iy) &&
+                                 !(field.startCell().x() == ix && field.startCell().y() == iy);
+        if (!unreachable) pMaxLater = std::max(pMaxLater, static_cast<double>(p));
+        continue;
+      }
       const float t = static_cast<float>(c.seconds);
       const TravelCost rounded{t, static_cast<float>(c.metres), static_cast<float>(c.radians)};
       const float e = static_cast<float>(placeEnergy(rounded, energy));
@@ -279,13 +321,9 @@ void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, 
   out.utility.reset(g);
   const std::span<const float> p = probability.data();
   const std::span<const float> yaws = requiredYaw.data();
-  std::span<float> seconds = out.costs.seconds.data();
-  std::span<float> metres = out.costs.metres.data();
-  std::span<float> radians = out.costs.radians.data();
-  std::span<float> joules = out.joules.data();
-  std::span<float> utility = out.utility.data();
-  // The float roundings of costGridsInto, energyGrid and utilityGrid, and the running ties of
-  // bestByUtility (u, then p) and bestByProbability (p), in the same row-major order.
+  const CellWriter cell(out, probability, weights, energy);
+  // The running ties of bestByUtility (u, then p) and bestByProbability (p), in the same
+  // row-major order.
   std::vector<Tied> tiedU, tiedP;
   double bu = 0.0;
   float bup = 0.0f, bp = 0.0f;
@@ -297,14 +335,8 @@ void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, 
       const float yaw = yaws[i];
       ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
       const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns(yaw));
+      const double u = cell.write(i, c);
       const float t = static_cast<float>(c.seconds);
-      seconds[i] = t;
-      metres[i] = static_cast<float>(c.metres);
-      radians[i] = static_cast<float>(c.radians);
-      const float e = static_cast<float>(placeEnergy(TravelCost{t, metres[i], radians[i]}, energy));
-      joules[i] = e;
-      const double u = utilityUnchecked(p[i], t, e, weights, energy.chargeWatts);
-      utility[i] = static_cast<float>(u);
       if (std::isfinite(u)) {
         if (tiedU.empty() || u > bu || (u == bu && p[i] > bup)) {
           tiedU.clear();
@@ -330,6 +362,35 @@ void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, 
   };
   out.byUtility = choice(tiedU, bup);
   out.byProbability = choice(tiedP, bp);
+}
+
+void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                        const TaskWeights& weights, const EnergyModel& energy, double limit, const CellWindow& window,
+                        UtilityGrids& out) {
+  requireWeights(weights);
+  requireSame(probability, requiredYaw, "probability and required-yaw grids must have the same geometry");
+  ARPLACE_REQUIRE(field.geometry() == probability.geometry(), "travel-time field and probability grid must match");
+  ARPLACE_REQUIRE(!(limit > field.exactUpTo()), "the limit must not exceed the field's searched time");
+  ARPLACE_REQUIRE(weights.wEnergy == 0.0 || (std::isfinite(energy.chargeWatts) && energy.chargeWatts > 0.0),
+                  "charge power must be > 0 when w_energy > 0");
+  const GridGeometry& g = probability.geometry();
+  const float inf = std::numeric_limits<float>::infinity();
+  out.costs.seconds.reset(g, inf);
+  out.costs.metres.reset(g, inf);
+  out.costs.radians.reset(g, inf);
+  out.joules.reset(g, inf);
+  out.utility.reset(g, -inf);
+  const std::span<const float> yaws = requiredYaw.data();
+  const CellWriter cell(out, probability, weights, energy);
+  FinalTurnsCache turns(field);
+  const std::size_t w = static_cast<std::size_t>(g.width);
+  forEachCellIn(g, window, [&](std::size_t i) {
+    const int ix = static_cast<int>(i % w), iy = static_cast<int>(i / w);
+    const float yaw = yaws[i];
+    ARPLACE_REQUIRE(!std::isinf(yaw), "required yaw must be finite or NaN");
+    const TravelCost c = std::isnan(yaw) ? field.costAnyYaw(ix, iy) : field.costTo(ix, iy, turns(yaw));
+    if (c.seconds <= limit) cell.write(i, c);
+  });
 }
 
 Grid requiredYawGrid(const ObjectArplace& arplace) {

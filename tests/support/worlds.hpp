@@ -19,6 +19,15 @@ inline GridGeometry makeGeometry(double ox, double oy, double r, int w, int h) {
   return g;
 }
 
+/// Task weights w_S [s], w_T and w_E (the other task fields at their defaults).
+inline TaskWeights taskWeights(double wS, double wT, double wE = 0.0) {
+  TaskWeights w;
+  w.wSuccess = wS;
+  w.wTime = wT;
+  w.wEnergy = wE;
+  return w;
+}
+
 /// The value of the cell holding world point p, 0 outside the grid.
 inline double valueAt(const Grid& g, const Vector2& p) {
   const auto c = g.geometry().cellOf(p);

@@ -121,6 +121,9 @@ void forEachCellIn(const GridGeometry& geometry, const CellWindow& window, F&& f
       f(i);
 }
 
+/// The smallest window holding every cell > 0 (empty when there is none; NaN cells are not > 0).
+CellWindow supportWindow(const Grid& grid);
+
 /// Sets the cells of `window` (clipped to the grid) to `value`.
 void fillWindow(Grid& grid, const CellWindow& window, float value);
 

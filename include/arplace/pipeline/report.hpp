@@ -93,6 +93,10 @@ struct AnswerOptions {
   EnergyModel energy;
   /// Evaluate plans A-E (two objects only; needs the scene's put_down and `utility`).
   bool plans = false;
+  /// Search the travel time to every cell (SessionOptions::completeTravel): QueryAnswer::utility
+  /// and travelSeconds then cover the whole grid, as pictures and maps need; off, they hold the
+  /// cells the search reached. The report is the same either way.
+  bool completeTravel = false;
 };
 
 /// A query's report and its grids.
@@ -101,7 +105,8 @@ struct QueryAnswer {
   Grid probability;           ///< the final grid (combined with obstacles and repeller)
   Grid basic;                 ///< before obstacles and repeller: p_S, or p12 for two objects
   Grid occupancy;             ///< p_O
-  Grid utility;               ///< eq. 6.1 per cell [s], -inf where p = 0 or unreachable (empty without utility)
+  Grid utility;               ///< eq. 6.1 per cell [s], -inf where p = 0 or unreachable (empty without utility;
+                              ///< AnswerOptions::completeTravel says which cells it holds)
   Grid travelSeconds;         ///< travel time to each cell with the yaw its grasp needs [s] (+inf unreachable)
   std::vector<Layer> layers;  ///< intermediate grids in pipeline order (keepLayers)
 };

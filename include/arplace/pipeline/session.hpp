@@ -92,6 +92,16 @@ struct SessionOptions {
   bool plans = true;
   /// Keep the intermediate grids of the ARPlaces (ObjectArplace::layers, Fig. 7.20).
   bool keepLayers = false;
+  /// Search the robot's travel time to every state of the world grid, so that the utility and
+  /// travel-time grids cover every cell (pictures, maps). Off, the search goes only as far as the
+  /// places and plans need (travel_search.hpp): the same places, utilities and plans, bit for bit,
+  /// and grids that hold the cells of each place's support (p > 0) reached by the limit its choice
+  /// needed (+inf travel time and -inf utility elsewhere).
+  bool completeTravel = false;
+  /// Worlds of at most this many cells are searched completely all the same: the whole search costs
+  /// less than deciding how far to search (the case-study kitchen has 9,000 cells; a search of the
+  /// 5 m x 4.5 m kitchen settles about 70,000 states in about 1 ms). 0: only completeTravel does.
+  std::size_t completeTravelCells = 40'000;
 };
 
 /// How many times each stage was recomputed (see the file comment for the stages).
@@ -156,7 +166,7 @@ struct SessionResult {
   /// place; `plans->best` is the plan to follow, `plans->byThreshold` the rule of 5.6.3.3.
   std::optional<TwoObjectPlans> plans;
   SessionCounters recomputed;               ///< what this refresh recomputed
-  /// Travel-time search states settled by this refresh: the robot's field and the plans' fields.
+  /// Travel-time search states settled by this refresh: the robot's search and the plans'.
   std::size_t statesSettled = 0;
   double refreshMs = 0.0;                   ///< wall clock of this refresh [ms]
   /// Wall clock per stage of this refresh [ms]: "arplaces", "obstacles" (occupancy and the
@@ -253,9 +263,11 @@ class Session {
   const ObjectArplace& objectArplace(const std::string& name) const;
   /// p_S * (1 - p_O) * p_R of the object.
   const Grid& combined(const std::string& name) const;
-  /// Utility-based ARPlace of the object (the parts of evaluatePlaceUtility for it).
+  /// Utility-based ARPlace of the object (the parts of evaluatePlaceUtility for it; every cell with
+  /// SessionOptions::completeTravel, else the cells the search reached, see there).
   const Grid& utility(const std::string& name) const;
-  /// Travel time to each cell with the yaw its grasp needs [s] (empty when unknown).
+  /// Travel time to each cell with the yaw its grasp needs [s] (empty when unknown; the cells of
+  /// utility()).
   const Grid& travelSeconds(const std::string& name) const;
   /// The two objects of the pair (empty when the scene has fewer than two).
   const std::vector<std::string>& pairObjects() const;
@@ -270,7 +282,9 @@ class Session {
   const Grid& occupancy() const;      ///< p_O
   const Grid& repellerFactor() const; ///< p_R (1 everywhere without failures)
   const Grid& blocked() const;        ///< passability mask
-  /// The robot's travel-time field; nullptr when the travel time is unknown.
+  /// The robot's travel-time field as far as it is searched (complete with
+  /// SessionOptions::completeTravel, TravelTimeField::exactUpTo); nullptr when the travel time is
+  /// unknown.
   const TravelTimeField* travelField() const;
 
  private:

@@ -40,22 +40,22 @@
 /// TaskWeights::twoObjectThreshold (default 0.85), else the best of the one-object-at-a-time plans
 /// A-D by utility (E after all when none of A-D is feasible).
 ///
-/// Travel-time reuse. Legs ending at the put-down pose are read from one Dijkstra run backwards
-/// from the put-down pose (forward and backward speeds and left and right turns swapped): on the
-/// lattice of travel_time.hpp a reversed path has the same time, so this equals a forward run from
-/// each place (the put-down cell must be passable; a leg from a blocked cell falls back to a
-/// forward run). Other legs start a forward run from their start pose (the robot's: reused when
-/// given). A full evaluation is at most 6 Dijkstra runs besides the robot's (from the put-down pose
-/// forwards and backwards, and from each first-grasp place of C and D); a motion model that is its
-/// own reversal (equal forward and backward speeds and equal turn speeds, as the B21r's) needs one
-/// run at the put-down pose, and an arm assignment of C or D whose upper bound (its first place,
-/// the best probability of its second grid, the direct drive from its first place to the put-down
-/// pose) is below what the other assignment achieved is not driven at all: typically 3 runs.
-/// Grasp places are chosen with bestByUtilityFrom (only cells with p > 0 are visited). A run from
-/// a first-grasp place (C, D) stops early (TravelTimePlanner::computeUpTo) once the second place is
-/// certain: with w_T > 0 every cell reached later than L has u < p_max w_S - w_T L, so when the
-/// best cell within L beats that bound no later cell can beat or tie it; otherwise the run is
-/// resumed with a later limit. The choice is that of a complete run, bit for bit (tested).
+/// Travel time. Every leg is read from a travel-time search (travel_search.hpp) that runs only as
+/// far as its question needs: the utility-best cell of a grid, or the exact cost of one cell. The
+/// robot's search is the session's (given), the others are kept between calls (PlanFieldCache).
+/// Legs ending at the put-down pose are read from one search backwards from the put-down pose
+/// (forward and backward speeds and left and right turns swapped): on the lattice of
+/// travel_time.hpp a reversed path has the same time, so this equals a forward search from each
+/// place (the put-down cell must be passable; a leg from a blocked cell falls back to a forward
+/// search). Other legs search forwards from their start pose. A full evaluation uses at most 6
+/// searches besides the robot's (from the put-down pose forwards and backwards, and from each
+/// first-grasp place of C and D); a motion model that is its own reversal (equal forward and
+/// backward speeds and equal turn speeds, as the B21r's) needs one at the put-down pose, and an arm
+/// assignment of C or D whose upper bound (its first place, the best probability of its second
+/// grid, the direct drive from its first place to the put-down pose) is below what the other
+/// assignment achieved is not driven at all: typically 3 searches. The search from a first-grasp
+/// place stops as soon as its plan cannot reach the other assignment's utility (branch and bound).
+/// Every choice and cost is that of complete fields, bit for bit (tested).
 ///
 /// Core library: no I/O.
 
@@ -65,6 +65,7 @@
 #include "arplace/place/query.hpp"
 #include "arplace/place/scene.hpp"
 #include "arplace/place/two_objects.hpp"
+#include "arplace/utility/travel_search.hpp"
 #include "arplace/utility/travel_time.hpp"
 #include "arplace/utility/utility.hpp"
 
@@ -190,29 +191,30 @@ struct TwoObjectPlans {
   std::optional<PlanKind> byThreshold;        ///< the rule of 5.6.3.3 (file comment)
   double twoObjectP = 0.0;                    ///< p12 at E's place (0 when E has no place)
   double threshold = 0.85;                    ///< TaskWeights::twoObjectThreshold used
-  int dijkstraRuns = 0;                       ///< travel-time runs made (not counting a reused robot field)
-  std::size_t statesSettled = 0;              ///< search states those runs settled (their sum)
+  int dijkstraRuns = 0;                       ///< travel-time searches started (not the given robot's)
+  std::size_t statesSettled = 0;              ///< search states settled by this evaluation (not in a given robot search)
   double ms = 0.0;                            ///< wall clock of the evaluation [ms]
   const PlanEvaluation& plan(PlanKind k) const { return plans[static_cast<std::size_t>(k)]; }
 };
 
-/// The travel-time fields of evaluatePlans that do not start at the robot, kept between calls (by a
-/// session, say, whose robot moves while the world stays): the runs at the put-down pose and the
-/// runs from grasp places (the first places of C and D, the blocked-cell fallback of a put leg),
-/// keyed by their exact start pose. A field depends only on the passability mask, the start pose and
-/// the motion model, so a reused field is the field a new run would compute, bit for bit.
-/// evaluatePlans empties the cache when the mask, the motion model or the put-down pose differ from
-/// those it was filled with. At most `capacity` fields from grasp places are kept (the oldest is
-/// dropped first); a field holds 16 bytes per cell and heading (1.2 MB for the 100 x 90 cells of the
-/// case study).
+/// The travel-time searches of evaluatePlans that do not start at the robot, kept between calls (by
+/// a session, say, whose robot moves while the world stays): the searches at the put-down pose and
+/// from grasp places (the first places of C and D, the blocked-cell fallback of a put leg), keyed by
+/// their exact start pose, each as far as earlier questions drove it. A search depends only on the
+/// passability mask, the start pose and the motion model, so a kept search answers as a new one
+/// would, bit for bit. evaluatePlans empties the cache when the mask, the motion model or the
+/// put-down pose differ from those it was filled with. At most `capacity` searches from grasp places
+/// are kept (the oldest is dropped first); a search holds 16 bytes per cell and heading (1.2 MB for
+/// the 100 x 90 cells of the case study, 138 MB for the 1040 x 1040 cells of the office) and the
+/// mask once more.
 class PlanFieldCache {
  public:
   explicit PlanFieldCache(std::size_t capacity = 8) : capacity_(capacity) {}
-  /// Forgets every field (keeping their buffers for the next runs).
+  /// Forgets every search (keeping their buffers for the next ones).
   void clear();
-  /// Fields kept (put-down runs included; not the spare buffers).
+  /// Searches kept (put-down searches included; not the spare buffers).
   std::size_t size() const;
-  /// Runs served from the cache / computed, since construction.
+  /// Searches served from the cache / started, since construction.
   int hits() const { return hits_; }
   int misses() const { return misses_; }
 
@@ -220,33 +222,34 @@ class PlanFieldCache {
   friend struct PlanFieldAccess;
   struct Entry {
     Pose2 start;
-    std::shared_ptr<TravelTimeField> field;
+    std::shared_ptr<TravelTimeSearch> search;
   };
-  // Moves `f` to the spare fields when nothing else holds it (its buffers are re-used: a fresh
+  // Moves `f` to the spare searches when nothing else holds it (its buffers are re-used: a fresh
   // field of 1 MB costs more in page faults than the search that fills it).
-  void recycle(std::shared_ptr<TravelTimeField>&& f);
+  void recycle(std::shared_ptr<TravelTimeSearch>&& f);
   std::size_t capacity_;
   bool filled_ = false;
   std::vector<float> blocked_;
   GridGeometry geometry_;
   MotionModel motion_;
   Pose2 putDown_;
-  std::shared_ptr<TravelTimeField> toPutDown_, fromPutDown_;
+  std::shared_ptr<TravelTimeSearch> toPutDown_, fromPutDown_;
   std::vector<Entry> fromPlaces_;  // oldest first
-  std::vector<std::shared_ptr<TravelTimeField>> spare_;
+  std::vector<std::shared_ptr<TravelTimeSearch>> spare_;
   int hits_ = 0, misses_ = 0;
 };
 
-/// Evaluates plans A-E (file comment). `fromRobot` may be a travel-time field already computed
-/// from world.robot on world.blocked with world.motion (it is then reused); `planner` may be given
-/// to reuse its buffers; `cache` keeps the other fields between calls (PlanFieldCache). The result
-/// does not depend on whether and how they are given, except for `dijkstraRuns`. All grids must
-/// share world.blocked's geometry.
-/// @throws PreconditionError if the geometries differ; InvalidInput for a bad motion or energy
-///         model, negative weights or manipulation time, a robot or put-down pose outside the grid
+/// Evaluates plans A-E (file comment). `fromRobot` may be the travel-time search from world.robot
+/// on world.blocked with world.motion (it is then used and driven further as needed, else a new one
+/// is started); `cache` keeps the other searches between calls (PlanFieldCache). The result does
+/// not depend on whether they are given, except for `dijkstraRuns` and `statesSettled`. All grids
+/// must share world.blocked's geometry.
+/// @throws PreconditionError if the geometries differ or `fromRobot` is not started; InvalidInput
+///         for a bad motion or energy model, negative weights or manipulation time, a robot or
+///         put-down pose outside the grid
 TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, const PlanObject& second,
-                             const BothPlaceGrid& both, const TravelTimeField* fromRobot = nullptr,
-                             TravelTimePlanner* planner = nullptr, PlanFieldCache* cache = nullptr);
+                             const BothPlaceGrid& both, TravelTimeSearch* fromRobot = nullptr,
+                             PlanFieldCache* cache = nullptr);
 
 /// u(plan) of the file comment [s]: (pFirst + pSecond) * w_S - w_T * seconds - w_E * joules / P (the
 /// energy term dropped when w_E = 0); -infinity when seconds is not finite.

@@ -85,18 +85,27 @@ PlaceChoice bestByUtility(const Grid& probability, const Grid& seconds, const Gr
 /// bestByUtility for a probability grid seen from one travel-time field, visiting only the cells with
 /// p > 0 (cost proportional to them, not to the grid): the same choice, bit for bit, as
 /// bestByUtility(probability, costs.seconds, &energyGrid(costs, energy), &requiredYaw, weights,
-/// energy) with costs = field.costGrids(requiredYaw). Used by plans.hpp, which asks it many times
-/// per evaluation.
+/// energy) with costs = field.costGrids(requiredYaw), for a complete field. On a field of
+/// TravelTimePlanner::computeUpTo only the cells reached by field.exactUpTo() are candidates
+/// (bestByUtilityWithin; travel_search.hpp says when that choice is the complete field's).
 /// @throws PreconditionError if the geometries differ, a weight is negative or not finite, or the
 ///         charge power is not positive while w_E > 0
 PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
                               const TaskWeights& weights, const EnergyModel& energy);
 
-/// bestByUtilityFrom that also reports the highest p among the cells with p > 0 whose travel cost
-/// on `field` is later than field.exactUpTo() (+inf included; 0 when there is none): on a field of
-/// TravelTimePlanner::computeUpTo, the cells whose utility is not known yet.
-PlaceChoice bestByUtilityFrom(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
-                              const TaskWeights& weights, const EnergyModel& energy, double& pMaxLater);
+/// bestByUtilityFrom on a field searched up to `limit` (TravelTimePlanner::computeUpTo; limit <=
+/// field.exactUpTo()): the best among the cells of `window` with p > 0 whose travel cost is at most
+/// `limit` (those costs are exact), and `pMaxLater` the highest p among the window's other cells
+/// with p > 0 (0 when there is none): the cells whose utility is not known at that limit.
+/// `window` must hold every cell with p > 0 (supportWindow) for the choice to be the grid's. With
+/// `planner` (the one whose search filled `field`), cells blocked in its mask are known to be
+/// unreachable (no move enters them) and are not counted in pMaxLater, except the start cell.
+/// travel_search.hpp decides with it when the choice is the complete field's.
+/// @throws as bestByUtilityFrom, and PreconditionError for limit > field.exactUpTo()
+PlaceChoice bestByUtilityWithin(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                                const TaskWeights& weights, const EnergyModel& energy, double limit,
+                                const CellWindow& window, double& pMaxLater,
+                                const TravelTimePlanner* planner = nullptr);
 
 /// The cell of largest p > 0 (ties to the deepest inside the plateau as bestByUtility, then to the
 /// shorter travel time, then row-major), with its utility.
@@ -119,6 +128,16 @@ struct UtilityGrids {
 ///         charge power is not positive while w_E > 0, or a required yaw is infinite
 void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
                          const TaskWeights& weights, const EnergyModel& energy, UtilityGrids& out);
+
+/// The grids of evaluateUtilityInto (costs, energy, utility; not the choices, which `out` keeps) on
+/// a field searched at least up to `limit` (<= field.exactUpTo()), for the cells of `window` whose
+/// travel cost is at most `limit`, where they are exact; every other cell holds +inf costs and
+/// energy and -inf utility. With limit = +inf and the whole grid as the window: the grids of
+/// evaluateUtilityInto, bit for bit. travel_search.hpp makes the choices of a bounded field.
+/// @throws as evaluateUtilityInto, and PreconditionError for limit > field.exactUpTo()
+void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, const Grid& requiredYaw,
+                        const TaskWeights& weights, const EnergyModel& energy, double limit, const CellWindow& window,
+                        UtilityGrids& out);
 
 /// The required final yaw of each cell of an ARPlace: the yaw of a robot facing the edge that
 /// gave the cell its probability (ArplaceSource::yaw); NaN where the cell has no source (p = 0).

@@ -59,6 +59,38 @@ bool sameBits(const Grid& a, const Grid& b) {
 
 #define EXPECT_SAME_GRID(a, b) EXPECT_TRUE(sameBits((a), (b))) << #a " differs from " #b
 
+// The utility grids of a session against those of a complete field: bit-identical with
+// SessionOptions::completeTravel; else each cell is the complete one's or not reached (+inf time,
+// -inf utility), the cells not reached are those of the support beyond one time limit (every
+// reached time is below every unreached one), and none of them could have been chosen (its
+// utility is below the best).
+void expectUtilityGrids(const Session& session, const Grid& seconds, const Grid& utility, const PlaceUtility& u,
+                        const Grid& probability) {
+  const SessionOptions& o = session.options();
+  if (o.completeTravel || session.world().cellCount() <= o.completeTravelCells) {
+    EXPECT_SAME_GRID(seconds, u.costs.seconds);
+    EXPECT_SAME_GRID(utility, u.utility);
+    return;
+  }
+  ASSERT_EQ(seconds.geometry(), u.costs.seconds.geometry());
+  const float inf = std::numeric_limits<float>::infinity();
+  float latestReached = 0.0f, earliestUnreached = inf;
+  for (std::size_t i = 0; i < seconds.data().size(); ++i) {
+    const float t = seconds.data()[i], full = u.costs.seconds.data()[i];
+    const float v = utility.data()[i], fullU = u.utility.data()[i];
+    if (t == inf) {
+      if (full < inf && probability.data()[i] > 0.0f) earliestUnreached = std::min(earliestUnreached, full);
+      EXPECT_EQ(v, -inf);
+      if (u.byUtility.found) EXPECT_LT(fullU, u.byUtility.utility);
+    } else {
+      ASSERT_EQ(t, full) << i;
+      ASSERT_EQ(v, fullU) << i;
+      if (probability.data()[i] > 0.0f) latestReached = std::max(latestReached, t);
+    }
+  }
+  EXPECT_LE(latestReached, earliestUnreached);
+}
+
 void expectSameChoice(const PlaceChoice& a, const PlaceChoice& b) {
   EXPECT_EQ(a.found, b.found);
   EXPECT_EQ(a.ix, b.ix);
@@ -106,8 +138,7 @@ void expectEqualsFullRecomputation(Session& session) {
     ao.diagnose = false;
     EXPECT_SAME_GRID(session.combined(o.name), answerQuery(scene, catalog, {o.name}, world, ao).probability);
     const PlaceUtility u = evaluatePlaceUtility(scene, catalog.robotRadius, combined, requiredYawGrid(a));
-    EXPECT_SAME_GRID(session.utility(o.name), u.utility);
-    EXPECT_SAME_GRID(session.travelSeconds(o.name), u.costs.seconds);
+    expectUtilityGrids(session, session.travelSeconds(o.name), session.utility(o.name), u, combined);
     EXPECT_EQ(r.objects[k].object, o.name);
     expectSameChoice(r.objects[k].byUtility, u.byUtility);
     expectSameChoice(r.objects[k].byProbability, u.byProbability);
@@ -128,7 +159,7 @@ void expectEqualsFullRecomputation(Session& session) {
   ao.diagnose = false;
   EXPECT_SAME_GRID(session.pairCombined(), answerQuery(scene, catalog, pair, world, ao).probability);
   const PlaceUtility u = evaluatePlaceUtility(scene, catalog.robotRadius, p12, twoObjectRequiredYaw(two));
-  EXPECT_SAME_GRID(session.pairUtility(), u.utility);
+  expectUtilityGrids(session, session.pairTravelSeconds(), session.pairUtility(), u, p12);
   expectSameChoice(r.pair->byUtility, u.byUtility);
 
   ASSERT_EQ(r.plans.has_value(), scene.putDown.has_value());
@@ -241,6 +272,72 @@ class SessionTest : public ::testing::Test {
   }
   Session session;
 };
+
+// Two sessions on the same belief give bit-identical grids: the bounded search decides each grid
+// at a limit of its own, however far other questions drove the shared search.
+void expectSameUtilityGrids(const Session& a, const Session& b) {
+  for (const SceneObject& o : a.scene().objects) {
+    SCOPED_TRACE(o.name);
+    EXPECT_SAME_GRID(a.utility(o.name), b.utility(o.name));
+    EXPECT_SAME_GRID(a.travelSeconds(o.name), b.travelSeconds(o.name));
+  }
+  EXPECT_SAME_GRID(a.pairUtility(), b.pairUtility());
+  EXPECT_SAME_GRID(a.pairTravelSeconds(), b.pairTravelSeconds());
+}
+
+// The kitchen in a 13 m x 12 m world, whose search is bounded (the kitchen's own 5 m x 4.5 m are
+// searched completely, and a bounded search would reach most of them anyway).
+SessionOptions boundedTravel() {
+  SessionOptions options = optionsFor(caseStudy());
+  options.world = GridGeometry::covering(-3.0, -3.5, 10.0, 8.5, 0.05);
+  options.completeTravelCells = 0;
+  return options;
+}
+
+TEST(SessionTravel, ACompleteSearchGivesTheFullGridsAndTheSameChoicesAsABoundedOne) {
+  SessionOptions options = boundedTravel();
+  options.completeTravel = true;
+  Session complete(caseStudy(), test::syntheticCatalog(), options);
+  Session bounded(caseStudy(), test::syntheticCatalog(), boundedTravel());
+  ASSERT_GT(bounded.world().cellCount(), 50'000u);
+  for (const Pose2& robot : {caseStudy().robot.pose, Pose2{1.6, 3.8, 0.5}}) {
+    SCOPED_TRACE(robot.x);
+    const bool first = robot.x == caseStudy().robot.pose.x;
+    complete.moveRobot(robot);
+    bounded.moveRobot(robot);
+    const SessionResult c = complete.result();  // copies: expectEqualsFullRecomputation asks again
+    const SessionResult b = bounded.result();
+    if (first) expectEqualsFullRecomputation(complete);
+    expectEqualsFullRecomputation(bounded);
+    ASSERT_TRUE(complete.travelField()->complete());
+    // The bounded search settles fewer states for the same answer.
+    EXPECT_LT(b.statesSettled, c.statesSettled);
+    ASSERT_EQ(b.objects.size(), c.objects.size());
+    for (std::size_t k = 0; k < b.objects.size(); ++k) {
+      expectSameChoice(b.objects[k].byUtility, c.objects[k].byUtility);
+      expectSameChoice(b.objects[k].byProbability, c.objects[k].byProbability);
+    }
+    expectSameChoice(b.pair->byUtility, c.pair->byUtility);
+    ASSERT_TRUE(b.plans && c.plans);
+    EXPECT_EQ(b.plans->best, c.plans->best);
+    for (int k = 0; k < kPlanCount; ++k) EXPECT_EQ(b.plans->plans[k].utility, c.plans->plans[k].utility);
+  }
+}
+
+TEST(SessionTravel, BoundedGridsDoNotDependOnHowFarEarlierQuestionsDroveTheSearch) {
+  Session session(caseStudy(), test::syntheticCatalog(), boundedTravel());
+  session.result();
+  // A sharper estimate of obj1 recomputes its place on the robot's search as the plans left it.
+  const SceneObject& o = *session.scene().findObject("obj1");
+  session.setObjectEstimate("obj1", o.position + Vector2(0.02, 0.0), o.yaw, o.covariance * 0.25);
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().travelTime, 0);
+  Session fresh(session.scene(), test::syntheticCatalog(), boundedTravel());
+  fresh.result();
+  expectSameUtilityGrids(session, fresh);
+  expectEqualsFullRecomputation(session);
+  EXPECT_FALSE(session.travelField()->complete());
+}
 
 TEST_F(SessionTest, FirstResultComputesEveryStageOnceAndEqualsFullRecomputation) {
   const SessionCounters& c = session.lastRecomputed();

@@ -502,14 +502,23 @@ TEST(Plans, BadSettingsAndPosesAreInvalidInput) {
   EXPECT_THROW(evaluatePlans(other.world, other.first, other.second, other.both), PreconditionError);
 }
 
-TEST(Plans, ReusingTheRobotsFieldAndAPlannerGivesTheSameAnswer) {
+TEST(Plans, ReusingTheRobotsSearchGivesTheSameAnswer) {
   const Corridor c;
   const TwoObjectPlans a = evaluatePlans(c.world, c.first, c.second, c.both);
-  TravelTimePlanner planner;
-  const TravelTimeField robot = planner.compute(c.world.blocked, c.world.robot, c.world.motion);
-  const TwoObjectPlans b = evaluatePlans(c.world, c.first, c.second, c.both, &robot, &planner);
+  TravelTimeSearch robot;
+  robot.start(c.world.blocked, c.world.robot, c.world.motion);
+  const TwoObjectPlans b = evaluatePlans(c.world, c.first, c.second, c.both, &robot);
   EXPECT_EQ(a.dijkstraRuns, b.dijkstraRuns + 1);
   EXPECT_LE(a.dijkstraRuns, 7);
+  // The states of the given robot search are not counted as the evaluation's.
+  EXPECT_LT(b.statesSettled, a.statesSettled);
+  // A robot search driven to completion before gives the same answer as well.
+  TravelTimeSearch complete;
+  complete.start(c.world.blocked, c.world.robot, c.world.motion);
+  complete.complete();
+  const TwoObjectPlans d = evaluatePlans(c.world, c.first, c.second, c.both, &complete);
+  for (int k = 0; k < kPlanCount; ++k)
+    EXPECT_EQ(a.plans[static_cast<std::size_t>(k)].utility, d.plans[static_cast<std::size_t>(k)].utility);
   for (int k = 0; k < kPlanCount; ++k) {
     EXPECT_EQ(a.plans[static_cast<std::size_t>(k)].utility, b.plans[static_cast<std::size_t>(k)].utility);
     EXPECT_EQ(a.plans[static_cast<std::size_t>(k)].seconds, b.plans[static_cast<std::size_t>(k)].seconds);

@@ -4,6 +4,7 @@
 
 #include "arplace/base/error.hpp"
 #include "arplace/utility/passability.hpp"
+#include "support/worlds.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,13 +17,7 @@ namespace arplace {
 namespace {
 
 
-TaskWeights weights(double wS, double wT, double wE = 0.0) {
-  TaskWeights w;
-  w.wSuccess = wS;
-  w.wTime = wT;
-  w.wEnergy = wE;
-  return w;
-}
+TaskWeights weights(double wS, double wT, double wE = 0.0) { return test::taskWeights(wS, wT, wE); }
 
 // Section 6.3.1: u* = 0.967 * 330.0 s + 1.0 * (-71.47 s) = 247.6 s.
 TEST(CellUtility, Section631Example) {
