@@ -147,6 +147,7 @@ struct ArplaceValue {
 struct CombinedValue {
   Grid grid;             // p * (1 - p_O), then * p_R when there are failures
   double max = 0.0;
+  CellWindow support;    // supportWindow(grid)
 };
 
 struct RepellerValue {
@@ -233,6 +234,9 @@ struct Session::State {
   // plans as far as their choices need (travel_search.hpp), complete with options.completeTravel.
   TravelTimeSearch robotSearch;
   std::size_t robotSettledBefore = 0;  // its settled states when the refresh in progress began
+  Version robotSearchMask = 0;          // the version of `blocked` its mask is
+  PlanWorld planWorld;                  // the plans' world; its mask is copied when `blocked` changes
+  Version planWorldMask = 0;
   Stage<PairPlaceValue> pairPlace;
   Stage<BothPlaceGrid> both;
   Stage<std::optional<TwoObjectPlans>> plans;
@@ -353,6 +357,7 @@ struct Session::State {
     if (options.obstacles) applyObstacles(out.grid, occ);
     if (rep.active) multiplyInto(out.grid, rep.grid);
     out.max = gridMax(out.grid);
+    out.support = supportWindow(out.grid);
   }
 
   const CombinedValue& combined(const std::string& name) {
@@ -407,7 +412,12 @@ struct Session::State {
     const Grid& mask = blockedGrid();
     run(travel, {blocked.version(), robotPose.version()}, &SessionCounters::travelTime, "travel_time",
         [&](TravelValue& v) {
-          robotSearch.start(mask, scene.robot.pose, options.motion);
+          // The mask is copied into the search only when it changed.
+          if (robotSearch.started() && robotSearchMask == blocked.version())
+            robotSearch.restart(scene.robot.pose, options.motion);
+          else
+            robotSearch.start(mask, scene.robot.pose, options.motion);
+          robotSearchMask = blocked.version();
           robotSettledBefore = 0;
           if (completeTravel()) robotSearch.complete();
           v.known = true;
@@ -421,8 +431,9 @@ struct Session::State {
   // With a bounded search the choices are made by the search (the complete field's, bit for bit) and
   // the grids hold the cells of the probability's support reached by the limit the choices needed
   // (the same limit however far other questions drove the search).
-  std::optional<std::size_t> evaluatePlace(const TravelValue& t, const Grid& probability, const Grid& requiredYaw,
+  std::optional<std::size_t> evaluatePlace(const TravelValue& t, const CombinedValue& combined, const Grid& requiredYaw,
                                            UtilityGrids& grids, PlaceChoice& byUtility, PlaceChoice& byProbability) {
+    const Grid& probability = combined.grid;
     if (t.known && completeTravel()) {
       evaluateUtilityInto(t.search->field(), probability, requiredYaw, scene.task, options.energy, grids);
       byUtility = grids.byUtility;
@@ -430,12 +441,15 @@ struct Session::State {
     } else if (t.known) {
       TravelTimeSearch& search = *t.search;
       double limit = 0.0;
-      byUtility = search.bestByUtility(probability, requiredYaw, scene.task, options.energy, &limit);
-      byProbability = search.bestByProbability(probability, requiredYaw, scene.task, options.energy);
+      ChoiceOptions o;
+      o.decidedAt = &limit;
+      o.support = &combined.support;
+      byUtility = search.bestByUtility(probability, requiredYaw, scene.task, options.energy, o);
+      byProbability = search.bestByProbability(probability, requiredYaw, scene.task, options.energy, &combined.support);
       if (byProbability.found && byProbability.seconds < kInf) limit = std::max(limit, byProbability.seconds);
       search.searchUpTo(limit);
-      utilityGridsWithin(search.field(), probability, requiredYaw, scene.task, options.energy, limit,
-                         supportWindow(probability), grids);
+      utilityGridsWithin(search.field(), probability, requiredYaw, scene.task, options.energy, limit, combined.support,
+                         grids);
       grids.byUtility = byUtility;
       grids.byProbability = byProbability;
     } else {
@@ -455,7 +469,7 @@ struct Session::State {
           place = {};
           place.object = name;
           if (const std::optional<std::size_t> cell =
-                  evaluatePlace(t, c.grid, a.requiredYaw, v.grids, place.byUtility, place.byProbability)) {
+                  evaluatePlace(t, c, a.requiredYaw, v.grids, place.byUtility, place.byProbability)) {
             place.best = placeAt(c.grid, a.arplace, *cell);
             place.source = place.best.source;
           }
@@ -482,7 +496,7 @@ struct Session::State {
           pp.first = pair[0];
           pp.second = pair[1];
           if (const std::optional<std::size_t> cell =
-                  evaluatePlace(tt, c.grid, t.requiredYaw, v.grids, pp.byUtility, pp.byProbability)) {
+                  evaluatePlace(tt, c, t.requiredYaw, v.grids, pp.byUtility, pp.byProbability)) {
             pp.best = twoObjectPlaceAt(c.grid, t.two, a1.arplace, a2.arplace, *cell);
             pp.scheme = pp.best.scheme;
             pp.firstSource = pp.best.first;
@@ -541,8 +555,11 @@ struct Session::State {
         {stagesOf(pair[0]).planObject.version(), stagesOf(pair[1]).planObject.version(), both.version(),
          blocked.version(), travel.version(), weights.version(), planWeights.version(), putDown.version()},
         &SessionCounters::plans, "plans", [&](std::optional<TwoObjectPlans>& v) {
-          PlanWorld w;
-          w.blocked = mask;
+          PlanWorld& w = planWorld;
+          if (planWorldMask != blocked.version()) {
+            w.blocked = mask;
+            planWorldMask = blocked.version();
+          }
           w.robot = scene.robot.pose;
           w.putDown = *scene.putDown;
           w.task = scene.task;

@@ -34,6 +34,15 @@ void clearEmpty(GraspPlaceGrid& g) {
   }
 }
 
+// The largest p of a grasp grid (0 when none is > 0), visiting its support when it is known.
+double maxProbability(const GraspPlaceGrid& g) {
+  if (!g.support) return std::max(0.0, static_cast<double>(argmax(g.probability).value));
+  const float* const p = g.probability.data().data();
+  float m = 0.0f;
+  forEachCellIn(g.probability.geometry(), *g.support, [&](std::size_t i) { m = std::max(m, p[i]); });
+  return m;
+}
+
 bool sameDirection(double a, double b) { return std::abs(normalizeAngle(a - b)) < 1e-6; }
 
 const ArmDirectionGrid* findArmGrid(const ObjectArplace& a, Arm arm, double yaw) {
@@ -210,11 +219,20 @@ struct Evaluator {
   // caller needs the choice only if its plan can reach that utility, the plan's utility being at
   // most `planOffset` + the chosen cell's utility; when no cell can lift it there, the result is
   // not found and `hopeless` is set.
-  PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, TravelTimeSearch& search,
-                     double giveUpBelow = -kInf, double planOffset = 0.0, bool* hopeless = nullptr) {
+  PlaceChoice choose(const Grid& probability, const Grid& requiredYaw, const std::optional<CellWindow>& support,
+                     TravelTimeSearch& search, double giveUpBelow = -kInf, double planOffset = 0.0,
+                     bool* hopeless = nullptr) {
     use(search);
-    return search.bestByUtility(probability, requiredYaw, world.task, world.energy, nullptr, giveUpBelow, planOffset,
-                                hopeless);
+    ChoiceOptions o;
+    o.giveUpBelow = giveUpBelow;
+    o.offset = planOffset;
+    o.hopeless = hopeless;
+    o.support = support ? &*support : nullptr;
+    return search.bestByUtility(probability, requiredYaw, world.task, world.energy, o);
+  }
+  PlaceChoice choose(const GraspPlaceGrid& g, TravelTimeSearch& search, double giveUpBelow = -kInf,
+                     double planOffset = 0.0, bool* hopeless = nullptr) {
+    return choose(g.probability, g.requiredYaw, g.support, search, giveUpBelow, planOffset, hopeless);
   }
 
   TravelCost costFrom(TravelTimeSearch& search, int ix, int iy, double yaw) {
@@ -310,9 +328,9 @@ struct Evaluator {
 
   // A or B: `a` first (index ia), put it, then `b`, put it.
   PlanEvaluation oneAtATime(PlanKind kind, const PlanObject& a, int ia, const PlanObject& b, int ib) {
-    const PlaceChoice c1 = choose(a.anyArm.probability, a.anyArm.requiredYaw, *fromRobot);
+    const PlaceChoice c1 = choose(a.anyArm, *fromRobot);
     if (!c1.found) return infeasible(kind, noPlace(a.anyArm.probability, "to grasp " + a.name));
-    const PlaceChoice c2 = choose(b.anyArm.probability, b.anyArm.requiredYaw, *fromPutDown);
+    const PlaceChoice c2 = choose(b.anyArm, *fromPutDown);
     if (!c2.found) return infeasible(kind, "no place to grasp " + b.name + " reachable from the put-down pose");
     PlanEvaluation e;
     e.kind = kind;
@@ -332,7 +350,7 @@ struct Evaluator {
   // likely as the best cell of its grid, the two remaining legs at least as long as driving from c1
   // straight to the put-down pose (a concatenated path is a path), energy at least the handling.
   double oneAfterOtherBound(const PlaceChoice& c1, const GraspPlaceGrid& gb) {
-    const double p2 = std::max(0.0, static_cast<double>(argmax(gb.probability).value));
+    const double p2 = maxProbability(gb);
     const double t1 = costFrom(*fromRobot, c1.ix, c1.iy, c1.yaw).seconds;
     const bool exact = !putDownBlocked && !(world.blocked.at(c1.ix, c1.iy) > 0.5f);
     const double rest = exact ? costFrom(*toPutDown, c1.ix, c1.iy, c1.yaw).seconds : 0.0;
@@ -357,7 +375,7 @@ struct Evaluator {
     const double planOffset = c1.p * world.task.wSuccess - world.task.wTime * (t1 + 3.0 * world.task.manipulationSeconds);
     const std::shared_ptr<TravelTimeSearch> field1 = searchFromPlace(Pose2{c1.x, c1.y, c1.yaw});
     bool hopeless = false;
-    c2 = choose(gb.probability, gb.requiredYaw, *field1, rival, planOffset, &hopeless);
+    c2 = choose(gb, *field1, rival, planOffset, &hopeless);
     if (hopeless) return infeasible(kind, "dominated");
     TravelTimeSearch& from1 = *field1;
     if (!c2.found)
@@ -380,8 +398,8 @@ struct Evaluator {
     bool haveRight = false, haveLeft = false;
     for (const Arm arm : world.task.arms) (arm == Arm::Right ? haveRight : haveLeft) = true;
     if (!haveRight || !haveLeft) return infeasible(kind, "needs both arms in the task");
-    const PlaceChoice c1r = choose(a.byArm(Arm::Right).probability, a.byArm(Arm::Right).requiredYaw, *fromRobot);
-    const PlaceChoice c1l = choose(a.byArm(Arm::Left).probability, a.byArm(Arm::Left).requiredYaw, *fromRobot);
+    const PlaceChoice c1r = choose(a.byArm(Arm::Right), *fromRobot);
+    const PlaceChoice c1l = choose(a.byArm(Arm::Left), *fromRobot);
     // Branch and bound: the assignment with the higher bound first; the other is skipped (it
     // cannot win) when its bound is below what the first achieved. The result equals evaluating
     // both.
@@ -412,7 +430,7 @@ struct Evaluator {
 
   PlanEvaluation both(const BothPlaceGrid& g, double& p12) {
     p12 = 0.0;
-    const PlaceChoice c = choose(g.probability, g.requiredYaw, *fromRobot);
+    const PlaceChoice c = choose(g.probability, g.requiredYaw, g.support, *fromRobot);
     if (!c.found) return infeasible(PlanKind::E, noPlace(g.probability, "to grasp both objects at once"));
     const std::size_t i = g.probability.geometry().linearIndex(c.ix, c.iy);
     p12 = c.p;
@@ -508,6 +526,7 @@ PlanObject makePlanObject(const std::string& name, const ObjectArplace& arplace,
     if (arplace.label[i] >= 0)
       o.anyArm.arm[i] = static_cast<std::int8_t>(arplace.sources[static_cast<std::size_t>(arplace.label[i])].arm);
   clearEmpty(o.anyArm);
+  o.anyArm.support = supportWindow(o.anyArm.probability);
   // One arm: the max over its facing directions (the first direction on ties).
   for (const Arm arm : {Arm::Right, Arm::Left}) {
     GraspPlaceGrid g = emptyGraspGrid(geo);
@@ -527,6 +546,7 @@ PlanObject makePlanObject(const std::string& name, const ObjectArplace& arplace,
     }
     refine(g.probability, occupancy, repeller);
     clearEmpty(g);
+    g.support = supportWindow(g.probability);
     o.arms[static_cast<std::size_t>(arm)] = std::move(g);
   }
   return o;
@@ -561,6 +581,7 @@ BothPlaceGrid makeBothPlaceGrid(const TwoObjectArplace& two, const ObjectArplace
   refine(b.pSecond, occupancy, repeller);
   for (std::size_t i = 0; i < geo.cellCount(); ++i)
     if (!(b.probability.data()[i] > 0.0f)) b.requiredYaw.data()[i] = kNaN;
+  b.support = supportWindow(b.probability);
   return b;
 }
 

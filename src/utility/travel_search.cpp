@@ -16,6 +16,15 @@ void TravelTimeSearch::start(const Grid& blocked, const Pose2& start, const Moti
   started_ = true;
 }
 
+void TravelTimeSearch::restart(const Pose2& start, const MotionModel& model) {
+  ARPLACE_REQUIRE(started_, "restart() needs an earlier start()");
+  started_ = false;
+  completed_ = false;
+  planner_.restartUpTo(start, model, 0.0, field_);
+  start_ = start;
+  started_ = true;
+}
+
 void TravelTimeSearch::complete() {
   searchUpTo(kInf);
   completed_ = true;
@@ -46,12 +55,15 @@ TravelCost TravelTimeSearch::costTo(int ix, int iy, double yaw) {
 }
 
 PlaceChoice TravelTimeSearch::bestByUtility(const Grid& probability, const Grid& requiredYaw,
-                                            const TaskWeights& weights, const EnergyModel& energy, double* decidedAt,
-                                            double giveUpBelow, double offset, bool* hopeless) {
+                                            const TaskWeights& weights, const EnergyModel& energy,
+                                            const ChoiceOptions& options) {
   ARPLACE_REQUIRE(started_, "start() the search first");
   ARPLACE_REQUIRE(field_.geometry() == probability.geometry(), "travel-time field and probability grid must match");
+  double* const decidedAt = options.decidedAt;
+  const double giveUpBelow = options.giveUpBelow, offset = options.offset;
+  bool* const hopeless = options.hopeless;
   if (hopeless != nullptr) *hopeless = false;
-  const CellWindow window = supportWindow(probability);
+  const CellWindow window = options.support != nullptr ? *options.support : supportWindow(probability);
   const double wT = weights.wTime;
   double limit = wT > 0.0 && !completed_ ? kFirstSearchLimit : kInf;
   // A caller that does not ask for the limit gets the same choice from wherever the search stands.
@@ -101,7 +113,8 @@ PlaceChoice TravelTimeSearch::bestByUtility(const Grid& probability, const Grid&
 }
 
 PlaceChoice TravelTimeSearch::bestByProbability(const Grid& probability, const Grid& requiredYaw,
-                                                const TaskWeights& weights, const EnergyModel& energy) {
+                                                const TaskWeights& weights, const EnergyModel& energy,
+                                                const CellWindow* support) {
   ARPLACE_REQUIRE(started_, "start() the search first");
   ARPLACE_REQUIRE(field_.geometry() == probability.geometry(), "travel-time field and probability grid must match");
   ARPLACE_REQUIRE(requiredYaw.geometry() == probability.geometry(),
@@ -110,7 +123,7 @@ PlaceChoice TravelTimeSearch::bestByProbability(const Grid& probability, const G
   const std::size_t w = static_cast<std::size_t>(g.width);
   std::vector<std::size_t> tied;  // the cells of the largest p, row-major
   float bp = 0.0f;
-  forEachCellIn(g, supportWindow(probability), [&](std::size_t i) {
+  forEachCellIn(g, support != nullptr ? *support : supportWindow(probability), [&](std::size_t i) {
     const float p = probability.data()[i];
     if (!(p > 0.0f)) return;
     if (tied.empty() || p > bp) {

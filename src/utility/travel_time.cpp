@@ -206,25 +206,53 @@ void TravelTimePlanner::compute(const Grid& blocked, const Pose2& start, const M
 
 void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, const MotionModel& model,
                                     double limitSeconds, TravelTimeField& out) {
+  const GridGeometry& g = blocked.geometry();
+  ARPLACE_REQUIRE(g.cellCount() * kHeadingCount < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()),
+                  "grid too large for the travel-time lattice");
+  checkRun(g, start, model, limitSeconds);
+  // The mask with a frame of blocked cells: a move off the grid is a move into a blocked cell.
+  const int w = g.width;
+  const int h = g.height;
+  const std::size_t pw = static_cast<std::size_t>(w) + 2;
+  blocked_.assign(pw * static_cast<std::size_t>(h + 2), 1);
+  const std::span<const float> mask = blocked.data();
+  for (int iy = 0; iy < h; ++iy) {
+    const float* const row = mask.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(w);
+    std::uint8_t* const framed = blocked_.data() + static_cast<std::size_t>(iy + 1) * pw + 1;
+    for (int ix = 0; ix < w; ++ix) framed[ix] = row[ix] != 0.0f ? 1 : 0;
+  }
+  geometry_ = g;
+  width_ = w;
+  height_ = h;
+  begin(start, model, limitSeconds, out);
+}
+
+void TravelTimePlanner::restartUpTo(const Pose2& start, const MotionModel& model, double limitSeconds,
+                                    TravelTimeField& out) {
+  ARPLACE_REQUIRE(width_ > 0, "restartUpTo() needs an earlier run's mask");
+  checkRun(geometry_, start, model, limitSeconds);
+  begin(start, model, limitSeconds, out);
+}
+
+void TravelTimePlanner::checkRun(const GridGeometry& g, const Pose2& start, const MotionModel& model,
+                                 double limitSeconds) {
   if (std::isnan(limitSeconds)) throw InvalidInput("", "limit", "the time limit must not be NaN");
   validateMotionModel(model);
   if (!start.isFinite()) throw InvalidInput("", "start", "robot pose must be finite");
-  const GridGeometry& g = blocked.geometry();
-  const std::optional<Index2> startCell = g.cellOf(start.translation());
-  if (!startCell)
+  if (!g.cellOf(start.translation()))
     throw InvalidInput("", "start",
                        "robot position (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
                            ") is outside the grid");
-  const int w = g.width;
-  const int h = g.height;
-  const std::size_t cells = g.cellCount();
-  const std::size_t states = cells * kHeadingCount;
-  ARPLACE_REQUIRE(states < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()),
-                  "grid too large for the travel-time lattice");
+}
 
+void TravelTimePlanner::begin(const Pose2& start, const MotionModel& model, double limitSeconds, TravelTimeField& out) {
+  const GridGeometry& g = geometry_;
+  const Index2 startCell = *g.cellOf(start.translation());
+  const std::size_t states = g.cellCount() * kHeadingCount;
+  const int pw = width_ + 2;
   out.geometry_ = g;
   out.model_ = model;
-  out.startCell_ = *startCell;
+  out.startCell_ = startCell;
   out.startYaw_ = normalizeAngle(start.yaw);
   constexpr float kInfF = std::numeric_limits<float>::infinity();
   constexpr TravelTimeField::StateCost kUnreached{kInf, kInfF, kInfF};
@@ -236,26 +264,16 @@ void TravelTimePlanner::computeUpTo(const Grid& blocked, const Pose2& start, con
   out.reached_.clear();
   out.tracked_ = true;
   out.latestSettled_ = 0.0;
-
-  // The mask with a frame of blocked cells: a move off the grid is a move into a blocked cell.
-  const int pw = w + 2;
-  blocked_.assign(static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2), 1);
-  const std::span<const float> mask = blocked.data();
-  for (int iy = 0; iy < h; ++iy)
-    for (int ix = 0; ix < w; ++ix)
-      blocked_[static_cast<std::size_t>(iy + 1) * pw + ix + 1] = mask[static_cast<std::size_t>(iy) * w + ix] != 0.0f ? 1 : 0;
   for (Fifo& q : queues_) q.clear();
   settled_ = 0;
   field_ = &out;
-  width_ = w;
-  height_ = h;
   model_ = model;
 
   TravelTimeField::StateCost* const st = out.states_.data();
 
   // Seeds: the exact in-place turn from the robot's yaw to every heading, in increasing time.
-  const std::size_t startLinear = g.linearIndex(startCell->x(), startCell->y());
-  const std::int32_t startPadded = (startCell->y() + 1) * pw + startCell->x() + 1;
+  const std::size_t startLinear = g.linearIndex(startCell.x(), startCell.y());
+  const std::int32_t startPadded = (startCell.y() + 1) * pw + startCell.x() + 1;
   std::array<QueueEntry, kHeadingCount> seeds;
   for (int k = 0; k < kHeadingCount; ++k) {
     const std::int32_t s = static_cast<std::int32_t>(startLinear * kHeadingCount + k);

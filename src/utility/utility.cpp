@@ -319,6 +319,7 @@ void evaluateUtilityInto(const TravelTimeField& field, const Grid& probability, 
   out.costs.radians.reset(g);
   out.joules.reset(g);
   out.utility.reset(g);
+  out.written = CellWindow::all(g);
   const std::span<const float> p = probability.data();
   const std::span<const float> yaws = requiredYaw.data();
   const CellWriter cell(out, probability, weights, energy);
@@ -375,11 +376,18 @@ void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, c
                   "charge power must be > 0 when w_energy > 0");
   const GridGeometry& g = probability.geometry();
   const float inf = std::numeric_limits<float>::infinity();
-  out.costs.seconds.reset(g, inf);
-  out.costs.metres.reset(g, inf);
-  out.costs.radians.reset(g, inf);
-  out.joules.reset(g, inf);
-  out.utility.reset(g, -inf);
+  Grid* const costGrids[] = {&out.costs.seconds, &out.costs.metres, &out.costs.radians, &out.joules};
+  const bool reuse = std::all_of(std::begin(costGrids), std::end(costGrids),
+                                 [&](const Grid* x) { return x->geometry() == g; }) &&
+                     out.utility.geometry() == g;
+  // Only the cells the last call wrote differ from the fill values (UtilityGrids::written).
+  for (Grid* x : costGrids) {
+    if (reuse) fillWindow(*x, out.written, inf);
+    else x->reset(g, inf);
+  }
+  if (reuse) fillWindow(out.utility, out.written, -inf);
+  else out.utility.reset(g, -inf);
+  out.written = window;
   const std::span<const float> yaws = requiredYaw.data();
   const CellWriter cell(out, probability, weights, energy);
   FinalTurnsCache turns(field);

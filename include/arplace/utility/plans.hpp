@@ -133,6 +133,8 @@ struct GraspPlaceGrid {
   Grid probability;               ///< final p (after obstacles and repeller), in [0, 1]
   Grid requiredYaw;               ///< final yaw the grasp needs [rad], NaN where p = 0
   std::vector<std::int8_t> arm;   ///< per cell: 0 = Arm::Right, 1 = Arm::Left, -1 where p = 0
+  /// supportWindow(probability) when known (makePlanObject sets it): the choices visit only it.
+  std::optional<CellWindow> support;
 };
 
 /// An object of the pair for planning.
@@ -151,6 +153,7 @@ struct BothPlaceGrid {
   Grid pFirst;                        ///< the first object's factor x the same refinement (obstacles, repeller)
   Grid pSecond;                       ///< the second object's factor x the same refinement
   std::vector<GraspScheme> scheme;    ///< per cell; None where p12 = 0
+  std::optional<CellWindow> support;  ///< supportWindow(probability) when known (makeBothPlaceGrid)
 };
 
 /// Builds a PlanObject from an ARPlace computed with QueryOptions::keepArmGrids. The refinements

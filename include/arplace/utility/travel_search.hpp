@@ -37,13 +37,39 @@ namespace arplace {
 /// The first limit a choice tries [s] (see the file comment); later limits follow from the bound.
 inline constexpr double kFirstSearchLimit = 20.0;
 
-/// A travel-time field searched on demand (file comment). Movable; one search per start pose.
+/// How a choice is asked of a TravelTimeSearch (bestByUtility).
+struct ChoiceOptions {
+  /// Receives the limit the choice was decided at [s] (+inf when the search had to complete).
+  /// Without it the choice is first tried where the search stands (the same choice, sooner when
+  /// earlier questions drove the search far).
+  double* decidedAt = nullptr;
+  /// Branch and bound: with a finite `giveUpBelow` the caller needs the choice only when `offset`
+  /// + its utility can reach giveUpBelow (1e-3 s of margin); once no cell, reached or not, can,
+  /// the search stops and the result is not found (`hopeless` set, when given).
+  double giveUpBelow = -std::numeric_limits<double>::infinity();
+  double offset = 0.0;
+  bool* hopeless = nullptr;
+  /// A window holding every cell with p > 0 (supportWindow of the grid) when the caller keeps
+  /// one; null: found by one pass over the grid.
+  const CellWindow* support = nullptr;
+};
+
+/// A travel-time field searched on demand (file comment), one per start pose. Neither copyable nor
+/// movable (its planner keeps the address of its field): hold it by pointer to pass it around.
 class TravelTimeSearch {
  public:
+  TravelTimeSearch() = default;
+  TravelTimeSearch(const TravelTimeSearch&) = delete;
+  TravelTimeSearch& operator=(const TravelTimeSearch&) = delete;
+
   /// Starts a search from `start` on `blocked` (1 = blocked): settles the start cell's headings that
   /// take no time, nothing more. Re-uses the buffers of an earlier search.
   /// @throws as TravelTimePlanner::compute
   void start(const Grid& blocked, const Pose2& start, const MotionModel& model);
+
+  /// start() from another pose on the mask of the last start() (not copied again).
+  /// @throws PreconditionError before any start(); as start() otherwise
+  void restart(const Pose2& start, const MotionModel& model);
 
   /// True once start() was called.
   bool started() const { return started_; }
@@ -66,26 +92,18 @@ class TravelTimeSearch {
   TravelCost costTo(int ix, int iy, double yaw);
 
   /// The utility-best cell of `probability` with final yaws `requiredYaw` (NaN: any yaw), the choice
-  /// bestByUtilityFrom makes on the complete field, bit for bit (file comment). `decidedAt` [s]
-  /// receives the limit the choice was decided at (+inf when the search had to complete); without
-  /// it, the choice is first tried where the search stands (the same choice, sooner when earlier
-  /// questions drove the search far).
-  ///
-  /// Branch and bound: with a finite `giveUpBelow` the caller needs the choice only when
-  /// `offset` + its utility can reach giveUpBelow (1e-3 s of margin); once no cell, reached or
-  /// not, can, the search stops and the result is not found (`hopeless` set, when given).
+  /// bestByUtilityFrom makes on the complete field, bit for bit (file comment; ChoiceOptions).
   /// @throws as bestByUtilityFrom
   PlaceChoice bestByUtility(const Grid& probability, const Grid& requiredYaw, const TaskWeights& weights,
-                            const EnergyModel& energy, double* decidedAt = nullptr,
-                            double giveUpBelow = -std::numeric_limits<double>::infinity(), double offset = 0.0,
-                            bool* hopeless = nullptr);
+                            const EnergyModel& energy, const ChoiceOptions& options = {});
 
   /// The cell of largest p > 0 with its utility (bestByProbability on the complete field's grids,
   /// bit for bit): ties to the deepest inside the plateau, then the shorter travel time (searched
   /// for exactly, for the tied cells only), then row-major order. Not found when no cell has p > 0.
   /// @throws as bestByUtilityFrom
+  /// `support` as ChoiceOptions::support.
   PlaceChoice bestByProbability(const Grid& probability, const Grid& requiredYaw, const TaskWeights& weights,
-                                const EnergyModel& energy);
+                                const EnergyModel& energy, const CellWindow* support = nullptr);
 
   /// States settled since start() (the start's seeds and every resume).
   std::size_t settledStates() const { return planner_.settledStates(); }

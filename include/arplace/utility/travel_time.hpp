@@ -215,6 +215,10 @@ class TravelTimePlanner {
   /// Equal to compute() for limitSeconds = +inf. @throws as compute(), and InvalidInput for a NaN limit
   void computeUpTo(const Grid& blocked, const Pose2& start, const MotionModel& model, double limitSeconds,
                    TravelTimeField& out);
+  /// computeUpTo() from another start on the mask of this planner's last run (which is not copied
+  /// again): the same field as computeUpTo with that mask, bit for bit.
+  /// @throws PreconditionError before any run; as computeUpTo otherwise
+  void restartUpTo(const Pose2& start, const MotionModel& model, double limitSeconds, TravelTimeField& out);
   /// Continues the last computeUpTo() (or compute()) of this planner into the same `out`, up to a
   /// later limit: the result equals computeUpTo() with that limit, bit for bit.
   /// @throws PreconditionError if `out` is not the field of this planner's last run
@@ -228,6 +232,9 @@ class TravelTimePlanner {
 
  private:
   void search(double limitSeconds, TravelTimeField& out);
+  static void checkRun(const GridGeometry& g, const Pose2& start, const MotionModel& model, double limitSeconds);
+  // Seeds `out` from `start` on the current mask and searches up to the limit.
+  void begin(const Pose2& start, const MotionModel& model, double limitSeconds, TravelTimeField& out);
 
   struct QueueEntry {
     double seconds;
@@ -268,6 +275,7 @@ class TravelTimePlanner {
   std::size_t settled_ = 0;
   // The search of the last run (for resume()).
   const TravelTimeField* field_ = nullptr;
+  GridGeometry geometry_;       // of the last run's mask
   int width_ = 0, height_ = 0;  // of the last run's grid (0 before any: every cell is blocked())
   MotionModel model_;
 };

@@ -119,6 +119,9 @@ struct UtilityGrids {
   Grid utility;              ///< eq. 6.1 [s]
   PlaceChoice byUtility;     ///< (x_u*, y_u*), u*
   PlaceChoice byProbability; ///< (x_p*, y_p*) with its utility and travel time
+  /// The cells the last evaluateUtilityInto or utilityGridsWithin wrote; every other cell holds
+  /// +inf costs and energy and -inf utility, so the next utilityGridsWithin clears only these.
+  CellWindow written;
 };
 
 /// field.costGridsInto(requiredYaw), energyGrid, utilityGrid, bestByUtility and bestByProbability

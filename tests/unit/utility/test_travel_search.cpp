@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -79,7 +81,7 @@ TEST(TravelSearch, ChoicesEqualTheCompleteFieldsForManyWeightsAndStarts) {
       TravelTimeSearch search;
       search.start(w.blocked, start, m);
       double decidedAt = 0.0;
-      expectSameChoice(search.bestByUtility(w.probability, w.yaw, t, e, &decidedAt), grids.byUtility);
+      expectSameChoice(search.bestByUtility(w.probability, w.yaw, t, e, {.decidedAt = &decidedAt}), grids.byUtility);
       if (t.wTime == 0.0) EXPECT_EQ(decidedAt, kInf);  // no bound without time
       if (!search.field().complete()) ++bounded;
       // (The cells of highest p are on the island: the search must complete to know they are not
@@ -128,6 +130,30 @@ TEST(TravelSearch, CostsOfCellsEqualTheCompleteFieldsIncludingUnreachableOnes) {
   EXPECT_TRUE(fresh.field().complete());
 }
 
+TEST(TravelSearch, GridsWrittenAgainOverOtherWindowsEqualFreshOnes) {
+  const World w(11);
+  const TaskWeights t = weights(30, 0.1);
+  TravelTimeSearch search;
+  search.start(w.blocked, Pose2{2.0, 2.0, 0.0}, MotionModel{});
+  search.searchUpTo(60.0);
+  UtilityGrids reused;
+  utilityGridsWithin(search.field(), w.probability, w.yaw, t, EnergyModel{}, 60.0, CellWindow{0, 0, 100, 80}, reused);
+  // Restarted elsewhere (on the same mask) and written over another window: as if fresh.
+  search.restart(Pose2{12.0, 3.0, 1.0}, MotionModel{});
+  search.searchUpTo(40.0);
+  utilityGridsWithin(search.field(), w.probability, w.yaw, t, EnergyModel{}, 40.0, CellWindow{90, 20, 160, 70}, reused);
+  UtilityGrids fresh;
+  utilityGridsWithin(search.field(), w.probability, w.yaw, t, EnergyModel{}, 40.0, CellWindow{90, 20, 160, 70}, fresh);
+  for (std::size_t i = 0; i < fresh.utility.data().size(); ++i) {
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(reused.utility.data()[i]), std::bit_cast<std::uint32_t>(fresh.utility.data()[i]));
+    ASSERT_EQ(reused.costs.seconds.data()[i], fresh.costs.seconds.data()[i]);
+    ASSERT_EQ(reused.costs.radians.data()[i], fresh.costs.radians.data()[i]);
+  }
+  EXPECT_THROW(utilityGridsWithin(search.field(), w.probability, w.yaw, t, EnergyModel{}, 41.0,
+                                  CellWindow::all(w.probability.geometry()), fresh),
+               PreconditionError);  // beyond what the field is searched to
+}
+
 TEST(TravelSearch, TheDecidedLimitDoesNotDependOnEarlierQuestions) {
   const World w(7);
   const Pose2 start{2.5, 3.0, 0.0};
@@ -137,8 +163,8 @@ TEST(TravelSearch, TheDecidedLimitDoesNotDependOnEarlierQuestions) {
   b.start(w.blocked, start, MotionModel{});
   b.searchUpTo(200.0);  // an earlier question drove b far
   double atA = 0.0, atB = 0.0;
-  expectSameChoice(a.bestByUtility(w.probability, w.yaw, t, EnergyModel{}, &atA),
-                   b.bestByUtility(w.probability, w.yaw, t, EnergyModel{}, &atB));
+  expectSameChoice(a.bestByUtility(w.probability, w.yaw, t, EnergyModel{}, {.decidedAt = &atA}),
+                   b.bestByUtility(w.probability, w.yaw, t, EnergyModel{}, {.decidedAt = &atB}));
   EXPECT_EQ(atA, atB);
   EXPECT_LT(atA, 200.0);
   EXPECT_LT(a.settledStates(), b.settledStates());
@@ -167,13 +193,14 @@ TEST(TravelSearch, GivingUpWhenNoCellCanReachTheTarget) {
   TravelTimeSearch search;
   search.start(w.blocked, Pose2{2.0, 2.0, 0.0}, MotionModel{});
   bool hopeless = false;
-  const PlaceChoice c = search.bestByUtility(w.probability, w.yaw, weights(30, 0.1), EnergyModel{}, nullptr,
-                                             /*giveUpBelow=*/100.0, /*offset=*/0.0, &hopeless);
+  const PlaceChoice c = search.bestByUtility(w.probability, w.yaw, weights(30, 0.1), EnergyModel{},
+                                             {.giveUpBelow = 100.0, .offset = 0.0, .hopeless = &hopeless});
   EXPECT_TRUE(hopeless);  // u <= p w_S <= 30 < 100
   EXPECT_FALSE(c.found);
   EXPECT_FALSE(search.field().complete());
-  const PlaceChoice d = search.bestByUtility(w.probability, w.yaw, weights(30, 0.1), EnergyModel{}, nullptr,
-                                             /*giveUpBelow=*/10.0, /*offset=*/0.0, &hopeless);
+  const CellWindow support = supportWindow(w.probability);
+  const PlaceChoice d = search.bestByUtility(w.probability, w.yaw, weights(30, 0.1), EnergyModel{},
+                                             {.giveUpBelow = 10.0, .hopeless = &hopeless, .support = &support});
   EXPECT_FALSE(hopeless);
   EXPECT_TRUE(d.found);
 }

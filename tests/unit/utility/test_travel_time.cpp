@@ -363,6 +363,26 @@ TEST(TravelTime, ABoundedRunIntoAReusedFieldResetsWhatTheLastRunReached) {
   EXPECT_EQ(planner.settledStates(), other.settledStates());
 }
 
+TEST(TravelTime, ARestartOnTheLastMaskEqualsARunWithIt) {
+  Grid blocked(centredLattice(30, 24));
+  for (int y = 4; y < 20; ++y) blocked.at(12, y) = 1.0f;
+  TravelTimePlanner planner;
+  TravelTimeField restarted;
+  EXPECT_THROW(planner.restartUpTo(Pose2{0.3, 0.3, 0.0}, MotionModel{}, 5.0, restarted), PreconditionError);
+  planner.computeUpTo(blocked, Pose2{1.2, 0.9, 0.0}, MotionModel{}, kInf, restarted);
+  planner.restartUpTo(Pose2{0.3, 0.4, 2.0}, MotionModel{}, 12.0, restarted);
+  TravelTimeField fresh;
+  TravelTimePlanner().computeUpTo(blocked, Pose2{0.3, 0.4, 2.0}, MotionModel{}, 12.0, fresh);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 30; ++x)
+      for (int k = 0; k < 8; ++k) ASSERT_EQ(restarted.seconds(x, y, k), fresh.seconds(x, y, k));
+  EXPECT_EQ(restarted.exactUpTo(), 12.0);
+  EXPECT_TRUE(planner.blocked(12, 10));
+  EXPECT_FALSE(planner.blocked(11, 10));
+  EXPECT_TRUE(planner.blocked(-1, 0));  // outside the grid
+  EXPECT_THROW(planner.restartUpTo(Pose2{9.0, 0.4, 2.0}, MotionModel{}, 12.0, restarted), InvalidInput);
+}
+
 TEST(TravelTime, ARunStopsAtItsLimitOnlyWhileAStateIsLeftToSettle) {
   const Grid free(centredLattice(8, 6));
   const TravelTimeField full = computeTravelTime(free, Pose2{0.1, 0.1, 0.0});
