@@ -93,6 +93,70 @@ RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw
   return out;
 }
 
+namespace {
+
+// The world-size grids computeObjectArplace merges in, kept per thread between queries. Outside
+// `written` (the cells some edge ARPlace reached) they hold 0 and label -1; each query clears
+// what it wrote when it ends (Use), also when it throws, so the next query on the same world needs
+// no allocation and no pass over the whole map.
+struct MergeScratch {
+  // Per (arm, direction) slot: the type's max over grasps and edges with its labels, and the best
+  // type contribution so far.
+  struct Slot {
+    explicit Slot(const GridGeometry& g)
+        : typeArm(g, 0.0f), typeArmLabel(g.cellCount(), -1), bestContribution(g.cellCount(), 0.0f) {}
+    Grid typeArm;
+    std::vector<std::int16_t> typeArmLabel;
+    std::vector<float> bestContribution;
+    CellWindow written;
+  };
+  GridGeometry geometry;
+  std::vector<float> bestContribution;
+  Grid typeGrid, edgeWorld;
+  std::vector<std::int16_t> typeLabel;
+  CellWindow edgeWindow, typeWindow, written;
+  std::vector<Slot> slots;
+
+  // Sizes the scratch for `world` (allocating only for another geometry).
+  void prepare(const GridGeometry& world) {
+    if (geometry == world && typeGrid.geometry() == world) return;
+    geometry = world;
+    bestContribution.assign(world.cellCount(), 0.0f);
+    typeGrid.reset(world, 0.0f);
+    edgeWorld.reset(world, 0.0f);
+    typeLabel.assign(world.cellCount(), -1);
+    edgeWindow = typeWindow = written = {};
+    slots.clear();
+  }
+  // Clears what the query wrote.
+  void clear() {
+    const auto clearIn = [&](auto& v, const CellWindow& w, auto value) {
+      forEachCellIn(geometry, w, [&](std::size_t i) { v[i] = value; });
+    };
+    fillWindow(typeGrid, written, 0.0f);
+    fillWindow(edgeWorld, written, 0.0f);
+    clearIn(bestContribution, written, 0.0f);
+    clearIn(typeLabel, written, std::int16_t{-1});
+    for (Slot& s : slots) {
+      fillWindow(s.typeArm, s.written, 0.0f);
+      clearIn(s.typeArmLabel, s.written, std::int16_t{-1});
+      clearIn(s.bestContribution, s.written, 0.0f);
+      s.written = {};
+    }
+    edgeWindow = typeWindow = written = {};
+  }
+  // Clears the scratch when the query using it ends.
+  struct Use {
+    explicit Use(MergeScratch& s) : scratch(s) {}
+    ~Use() { scratch.clear(); }
+    Use(const Use&) = delete;
+    Use& operator=(const Use&) = delete;
+    MergeScratch& scratch;
+  };
+};
+
+}  // namespace
+
 ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
                                    const GridGeometry& world, const QueryOptions& options) {
   const auto overallStart = Clock::now();
@@ -106,19 +170,25 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   out.label.assign(world.cellCount(), -1);
   for (const char* step : {"reconstruct", "sum", "kernel", "condition", "resample", "merge"}) out.timingMs[step] = 0.0;
 
+  // One engine and one set of world-size scratch grids per thread, reused across queries: their
+  // buffers are warm after the first query (the steady state of EdgeArplace does not allocate),
+  // and the scratch is cleared on the windows this query wrote (MergeScratch).
+  thread_local EdgeArplace engine;
+  thread_local MergeScratch scratch;
+  scratch.prepare(world);
+  MergeScratch::Use use(scratch);
   // Best type contribution so far per cell, to label the weighted sum with its dominant source.
-  std::vector<float> bestContribution(world.cellCount(), 0.0f);
-  Grid typeGrid(world), edgeWorld(world);
-  std::vector<std::int16_t> typeLabel(world.cellCount(), -1);
+  std::vector<float>& bestContribution = scratch.bestContribution;
+  Grid& typeGrid = scratch.typeGrid;
+  Grid& edgeWorld = scratch.edgeWorld;
+  std::vector<std::int16_t>& typeLabel = scratch.typeLabel;
   // The cells each of these grids holds non-zero values in: the merge works on the region the
   // object and its uncertainty reach, not on the whole map (edgeWorld, typeGrid; per slot below).
-  CellWindow edgeWindow, typeWindow;
+  CellWindow& edgeWindow = scratch.edgeWindow;
+  CellWindow& typeWindow = scratch.typeWindow;
   const auto clearLabels = [&](std::vector<std::int16_t>& labels, const CellWindow& w) {
     forEachCellIn(world, w, [&](std::size_t i) { labels[i] = -1; });
   };
-  // One engine per thread, reused across queries: its buffers are warm after the first query (the
-  // steady state of EdgeArplace does not allocate).
-  thread_local EdgeArplace engine;
 
   // Facing directions of the table's edges: edges with one yaw share one arm grid (keepArmGrids).
   std::vector<int> edgeDirection(static_cast<std::size_t>(table->edgeCount()), 0);
@@ -136,9 +206,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
   // grasps and edges with its labels, and the best type contribution so far (to label the weighted
   // sum with its dominant source).
   std::vector<int> slotOf(armCount * directionYaw.size(), -1);
-  std::vector<Grid> typeArm;
-  std::vector<std::vector<std::int16_t>> typeArmLabel;
-  std::vector<std::vector<float>> armBestContribution;
+  std::vector<MergeScratch::Slot>& slots = scratch.slots;
   std::vector<char> slotTouched;
   std::vector<CellWindow> slotWindow;
   auto slotFor = [&](std::size_t armIndex, int direction) {
@@ -151,9 +219,7 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       g.probability.reset(world, 0.0f);
       g.label.assign(world.cellCount(), -1);
       out.armGrids.push_back(std::move(g));
-      typeArm.emplace_back(world);
-      typeArmLabel.emplace_back(world.cellCount(), std::int16_t{-1});
-      armBestContribution.emplace_back(world.cellCount(), 0.0f);
+      if (slots.size() <= static_cast<std::size_t>(slot)) slots.emplace_back(world);
       slotTouched.push_back(0);
       slotWindow.emplace_back();
     }
@@ -172,10 +238,10 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       typeWindow = {};
       typeTouched = false;
     }
-    for (std::size_t k = 0; k < typeArm.size(); ++k) {
+    for (std::size_t k = 0; k < slotTouched.size(); ++k) {
       if (!slotTouched[k]) continue;
-      fillWindow(typeArm[k], slotWindow[k], 0.0f);
-      clearLabels(typeArmLabel[k], slotWindow[k]);
+      fillWindow(slots[k].typeArm, slotWindow[k], 0.0f);
+      clearLabels(slots[k].typeArmLabel, slotWindow[k]);
       slotWindow[k] = {};
       slotTouched[k] = 0;
     }
@@ -228,11 +294,13 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
           const auto sourceIndex = static_cast<std::int16_t>(out.sources.size() - 1);
           maxIntoLabelled(typeGrid, typeLabel, edgeWorld, sourceIndex, edgeWindow);
           typeWindow = typeWindow.unite(edgeWindow);
+          scratch.written = scratch.written.unite(edgeWindow);
           typeTouched = true;
           if (options.keepArmGrids) {
             const std::size_t k = slotFor(armIndex, edgeDirection[static_cast<std::size_t>(e)]);
-            maxIntoLabelled(typeArm[k], typeArmLabel[k], edgeWorld, sourceIndex, edgeWindow);
+            maxIntoLabelled(slots[k].typeArm, slots[k].typeArmLabel, edgeWorld, sourceIndex, edgeWindow);
             slotWindow[k] = slotWindow[k].unite(edgeWindow);
+            slots[k].written = slots[k].written.unite(edgeWindow);
             slotTouched[k] = 1;
           }
           if (options.keepLayers) {
@@ -263,11 +331,11 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
       addScaledInto(out.probability, typeGrid, static_cast<float>(typeProbability), typeWindow);
       relabel(typeGrid, typeLabel, typeWindow, bestContribution, out.label);
     }
-    for (std::size_t k = 0; k < typeArm.size(); ++k) {
+    for (std::size_t k = 0; k < slotTouched.size(); ++k) {
       if (!slotTouched[k]) continue;
       ArmDirectionGrid& g = out.armGrids[k];
-      addScaledInto(g.probability, typeArm[k], static_cast<float>(typeProbability), slotWindow[k]);
-      relabel(typeArm[k], typeArmLabel[k], slotWindow[k], armBestContribution[k], g.label);
+      addScaledInto(g.probability, slots[k].typeArm, static_cast<float>(typeProbability), slotWindow[k]);
+      relabel(slots[k].typeArm, slots[k].typeArmLabel, slotWindow[k], slots[k].bestContribution, g.label);
     }
     if (options.keepLayers) out.layers.push_back({"type_" + type, typeGrid});
     out.timingMs["merge"] += msSince(start);
