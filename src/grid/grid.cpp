@@ -197,6 +197,12 @@ CellWindow supportWindow(const Grid& grid) {
   return out;
 }
 
+CellWindow CellWindow::intersect(const CellWindow& other) const {
+  const CellWindow w{std::max(ix0, other.ix0), std::max(iy0, other.iy0), std::min(ix1, other.ix1),
+                     std::min(iy1, other.iy1)};
+  return w.empty() ? CellWindow{} : w;
+}
+
 void fillWindow(Grid& grid, const CellWindow& window, float value) {
   float* g = grid.data().data();
   forEachCellIn(grid.geometry(), window, [&](std::size_t i) { g[i] = value; });

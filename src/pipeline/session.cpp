@@ -519,7 +519,7 @@ struct Session::State {
     const RepellerValue& rep = repellerFactor();
     run(s.planObject, {s.arplace.version(), occupancy.version(), repeller.version()}, &SessionCounters::planInputs,
         "plans", [&](PlanObject& v) {
-          v = makePlanObject(name, a.arplace, options.obstacles ? &occ : nullptr, rep.active ? &rep.grid : nullptr);
+          makePlanObjectInto(name, a.arplace, options.obstacles ? &occ : nullptr, rep.active ? &rep.grid : nullptr, v);
         });
     return s.planObject.value;
   }
@@ -532,8 +532,8 @@ struct Session::State {
     const RepellerValue& rep = repellerFactor();
     run(both, {two.version(), occupancy.version(), repeller.version()}, &SessionCounters::planInputs, "plans",
         [&](BothPlaceGrid& v) {
-          v = makeBothPlaceGrid(t.two, a1.arplace, a2.arplace, options.obstacles ? &occ : nullptr,
-                                rep.active ? &rep.grid : nullptr);
+          makeBothPlaceGridInto(t.two, a1.arplace, a2.arplace, options.obstacles ? &occ : nullptr,
+                                rep.active ? &rep.grid : nullptr, v);
         });
     return both.value;
   }
@@ -608,8 +608,7 @@ struct Session::State {
       s.place.invalidate();
       s.planObject.invalidate();
     }
-    staticMap.invalidate();
-    occupancy.invalidate();
+    occupancy.invalidate();  // (not staticMap: it depends only on the map, which the session keeps)
     repeller.invalidate();
     two.invalidate();
     pairCombined.invalidate();

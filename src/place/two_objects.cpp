@@ -40,6 +40,9 @@ TwoObjectArplace combineTwoObjects(const ObjectArplace& first, const ObjectArpla
   out.yaw.assign(n, 0.0);
   out.first.assign(n, -1);
   out.second.assign(n, -1);
+  // p1 * p2 > 0 only where both objects' ARPlaces are (an arm grid is > 0 only where its
+  // object's probability is).
+  const CellWindow both = supportWindow(first.probability).intersect(supportWindow(second.probability));
   for (const ArmDirectionGrid& g1 : first.armGrids) {
     // Eq. 5.4: the other object with the other arm, facing the same way.
     const Arm other = g1.arm == Arm::Right ? Arm::Left : Arm::Right;
@@ -49,9 +52,9 @@ TwoObjectArplace combineTwoObjects(const ObjectArplace& first, const ObjectArpla
     Grid& perScheme = scheme == GraspScheme::RL ? out.rl : out.lr;
     const std::span<const float> p1 = g1.probability.data(), p2 = g2->probability.data();
     const std::span<float> s = perScheme.data(), p = out.probability.data();
-    for (std::size_t i = 0; i < n; ++i) {
+    forEachCellIn(geo, both, [&](std::size_t i) {
       const float v = p1[i] * p2[i];
-      if (v <= 0.0f) continue;
+      if (v <= 0.0f) return;
       if (v > s[i]) s[i] = v;
       if (v > p[i]) {
         p[i] = v;
@@ -60,7 +63,7 @@ TwoObjectArplace combineTwoObjects(const ObjectArplace& first, const ObjectArpla
         out.first[i] = g1.label[i];
         out.second[i] = g2->label[i];
       }
-    }
+    });
   }
   return out;
 }

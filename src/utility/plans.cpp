@@ -16,22 +16,45 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// The pipeline's refinement order: x (1 - p_O), then x p_R.
-void refine(Grid& g, const Grid* occupancy, const Grid* repeller) {
-  if (occupancy != nullptr) applyObstacles(g, *occupancy);
-  if (repeller != nullptr) multiplyInto(g, *repeller);
+// The pipeline's refinement order: x (1 - p_O) (applyObstacles), then x p_R, on the cells of
+// `window` (outside it p is 0 and stays 0).
+void refine(Grid& g, const Grid* occupancy, const Grid* repeller, const CellWindow& window) {
+  float* const p = g.data().data();
+  const float* const o = occupancy != nullptr ? occupancy->data().data() : nullptr;
+  const float* const r = repeller != nullptr ? repeller->data().data() : nullptr;
+  forEachCellIn(g.geometry(), window, [&](std::size_t i) {
+    if (o != nullptr) p[i] *= 1.0f - std::clamp(o[i], 0.0f, 1.0f);
+    if (r != nullptr) p[i] *= r[i];
+  });
 }
 
-// NaN yaw and no arm where the final p is 0 (the cell offers no grasp).
-void clearEmpty(GraspPlaceGrid& g) {
-  const std::span<const float> p = g.probability.data();
-  std::span<float> yaw = g.requiredYaw.data();
-  for (std::size_t i = 0; i < p.size(); ++i) {
+// NaN yaw and no arm where the final p is 0 (the cell offers no grasp), on the cells of `window`.
+void clearEmpty(GraspPlaceGrid& g, const CellWindow& window) {
+  const float* const p = g.probability.data().data();
+  float* const yaw = g.requiredYaw.data().data();
+  forEachCellIn(g.probability.geometry(), window, [&](std::size_t i) {
     if (!(p[i] > 0.0f)) {
       yaw[i] = kNaN;
       g.arm[i] = -1;
     }
+  });
+}
+
+// Makes `g` a grid of no grasp on `geo` (p 0, yaw NaN, no arm): when its grids have that geometry
+// already, by clearing the window they were last written in.
+void clearGraspGrid(GraspPlaceGrid& g, const GridGeometry& geo) {
+  const bool reuse = g.probability.geometry() == geo && g.requiredYaw.geometry() == geo &&
+                     g.arm.size() == geo.cellCount() && g.support;
+  if (reuse) {
+    fillWindow(g.probability, *g.support, 0.0f);
+    fillWindow(g.requiredYaw, *g.support, kNaN);
+    forEachCellIn(geo, *g.support, [&](std::size_t i) { g.arm[i] = -1; });
+  } else {
+    g.probability.reset(geo, 0.0f);
+    g.requiredYaw.reset(geo, kNaN);
+    g.arm.assign(geo.cellCount(), -1);
   }
+  g.support.reset();
 }
 
 // The largest p of a grasp grid (0 when none is > 0), visiting its support when it is known.
@@ -466,14 +489,6 @@ void requirePlanObject(const PlanObject& o, const GridGeometry& geometry) {
   check(o.arms[1]);
 }
 
-GraspPlaceGrid emptyGraspGrid(const GridGeometry& g) {
-  GraspPlaceGrid out;
-  out.probability = Grid(g, 0.0f);
-  out.requiredYaw = Grid(g, kNaN);
-  out.arm.assign(g.cellCount(), -1);
-  return out;
-}
-
 }  // namespace
 
 std::string_view toString(PlanKind kind) {
@@ -510,50 +525,77 @@ std::string_view toString(PlanStepKind kind) {
 
 PlanObject makePlanObject(const std::string& name, const ObjectArplace& arplace, const Grid* occupancy,
                           const Grid* repeller) {
+  PlanObject o;
+  makePlanObjectInto(name, arplace, occupancy, repeller, o);
+  return o;
+}
+
+void makePlanObjectInto(const std::string& name, const ObjectArplace& arplace, const Grid* occupancy,
+                        const Grid* repeller, PlanObject& out) {
   const GridGeometry& geo = arplace.probability.geometry();
   ARPLACE_REQUIRE(!arplace.armGrids.empty() || arplace.sources.empty(),
                   "the ARPlace lacks its arm grids (QueryOptions::keepArmGrids)");
+  ARPLACE_REQUIRE(arplace.label.size() == geo.cellCount(), "ARPlace labels must have one entry per cell");
   if (occupancy != nullptr) requireGeometry(*occupancy, geo, "occupancy grid must match the ARPlace's cells");
   if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the ARPlace's cells");
-  PlanObject o;
-  o.name = name;
+  for (const ArmDirectionGrid& d : arplace.armGrids)
+    requireGeometry(d.probability, geo, "arm grids must match the ARPlace's cells");
+  // Every grid below is 0 outside the ARPlace's support (an arm grid is > 0 only where the
+  // ARPlace is, query.hpp), so the work is done on its window.
+  const CellWindow window = supportWindow(arplace.probability);
+  out.name = name;
   // Any arm: the object's own ARPlace and the source of each cell.
-  o.anyArm.probability = arplace.probability;
-  refine(o.anyArm.probability, occupancy, repeller);
-  o.anyArm.requiredYaw = requiredYawGrid(arplace);
-  o.anyArm.arm.assign(geo.cellCount(), -1);
-  for (std::size_t i = 0; i < arplace.label.size(); ++i)
-    if (arplace.label[i] >= 0)
-      o.anyArm.arm[i] = static_cast<std::int8_t>(arplace.sources[static_cast<std::size_t>(arplace.label[i])].arm);
-  clearEmpty(o.anyArm);
-  o.anyArm.support = supportWindow(o.anyArm.probability);
+  GraspPlaceGrid& any = out.anyArm;
+  clearGraspGrid(any, geo);
+  {
+    const float* const q = arplace.probability.data().data();
+    float* const p = any.probability.data().data();
+    float* const yaw = any.requiredYaw.data().data();
+    forEachCellIn(geo, window, [&](std::size_t i) {
+      p[i] = q[i];
+      const int label = arplace.label[i];
+      if (label < 0) return;
+      ARPLACE_REQUIRE(static_cast<std::size_t>(label) < arplace.sources.size(), "ARPlace label out of range");
+      const ArplaceSource& source = arplace.sources[static_cast<std::size_t>(label)];
+      yaw[i] = static_cast<float>(source.yaw);
+      any.arm[i] = static_cast<std::int8_t>(source.arm);
+    });
+  }
+  refine(any.probability, occupancy, repeller, window);
+  clearEmpty(any, window);
+  any.support = window;
   // One arm: the max over its facing directions (the first direction on ties).
   for (const Arm arm : {Arm::Right, Arm::Left}) {
-    GraspPlaceGrid g = emptyGraspGrid(geo);
-    std::span<float> p = g.probability.data();
-    std::span<float> yaw = g.requiredYaw.data();
+    GraspPlaceGrid& g = out.arms[static_cast<std::size_t>(arm)];
+    clearGraspGrid(g, geo);
+    float* const p = g.probability.data().data();
+    float* const yaw = g.requiredYaw.data().data();
     for (const ArmDirectionGrid& d : arplace.armGrids) {
       if (d.arm != arm) continue;
-      requireGeometry(d.probability, geo, "arm grids must match the ARPlace's cells");
-      const std::span<const float> q = d.probability.data();
-      for (std::size_t i = 0; i < p.size(); ++i) {
+      const float* const q = d.probability.data().data();
+      forEachCellIn(geo, window, [&](std::size_t i) {
         if (q[i] > p[i]) {
           p[i] = q[i];
           yaw[i] = static_cast<float>(d.yaw);
           g.arm[i] = static_cast<std::int8_t>(arm);
         }
-      }
+      });
     }
-    refine(g.probability, occupancy, repeller);
-    clearEmpty(g);
-    g.support = supportWindow(g.probability);
-    o.arms[static_cast<std::size_t>(arm)] = std::move(g);
+    refine(g.probability, occupancy, repeller, window);
+    clearEmpty(g, window);
+    g.support = window;
   }
-  return o;
 }
 
 BothPlaceGrid makeBothPlaceGrid(const TwoObjectArplace& two, const ObjectArplace& first, const ObjectArplace& second,
                                 const Grid* occupancy, const Grid* repeller) {
+  BothPlaceGrid b;
+  makeBothPlaceGridInto(two, first, second, occupancy, repeller, b);
+  return b;
+}
+
+void makeBothPlaceGridInto(const TwoObjectArplace& two, const ObjectArplace& first, const ObjectArplace& second,
+                           const Grid* occupancy, const Grid* repeller, BothPlaceGrid& b) {
   const GridGeometry& geo = two.probability.geometry();
   requireGeometry(first.probability, geo, "first ARPlace must match the two-object grid");
   requireGeometry(second.probability, geo, "second ARPlace must match the two-object grid");
@@ -561,28 +603,46 @@ BothPlaceGrid makeBothPlaceGrid(const TwoObjectArplace& two, const ObjectArplace
                   "two-object ARPlace must have one scheme and yaw per cell");
   if (occupancy != nullptr) requireGeometry(*occupancy, geo, "occupancy grid must match the two-object grid");
   if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the two-object grid");
-  BothPlaceGrid b;
-  b.probability = two.probability;
-  b.requiredYaw = Grid(geo, kNaN);
-  b.pFirst = Grid(geo, 0.0f);
-  b.pSecond = Grid(geo, 0.0f);
-  b.scheme = two.scheme;
-  for (std::size_t i = 0; i < geo.cellCount(); ++i) {
+  // The scheme is None wherever p12 = 0 (two_objects.hpp): the work is done on p12's window.
+  const CellWindow window = supportWindow(two.probability);
+  const bool reuse = b.probability.geometry() == geo && b.requiredYaw.geometry() == geo && b.pFirst.geometry() == geo &&
+                     b.pSecond.geometry() == geo && b.scheme.size() == geo.cellCount() && b.support;
+  if (reuse) {
+    fillWindow(b.probability, *b.support, 0.0f);
+    fillWindow(b.requiredYaw, *b.support, kNaN);
+    fillWindow(b.pFirst, *b.support, 0.0f);
+    fillWindow(b.pSecond, *b.support, 0.0f);
+    forEachCellIn(geo, *b.support, [&](std::size_t i) { b.scheme[i] = GraspScheme::None; });
+  } else {
+    b.probability.reset(geo, 0.0f);
+    b.requiredYaw.reset(geo, kNaN);
+    b.pFirst.reset(geo, 0.0f);
+    b.pSecond.reset(geo, 0.0f);
+    b.scheme.assign(geo.cellCount(), GraspScheme::None);
+  }
+  const float* const p12 = two.probability.data().data();
+  float* const p = b.probability.data().data();
+  float* const yaw = b.requiredYaw.data().data();
+  float* const f1 = b.pFirst.data().data();
+  float* const f2 = b.pSecond.data().data();
+  forEachCellIn(geo, window, [&](std::size_t i) {
+    p[i] = p12[i];
     const GraspScheme s = two.scheme[i];
-    if (s == GraspScheme::None) continue;
-    b.requiredYaw.data()[i] = static_cast<float>(two.yaw[i]);
+    b.scheme[i] = s;
+    if (s == GraspScheme::None) return;
+    yaw[i] = static_cast<float>(two.yaw[i]);
     const Arm arm1 = s == GraspScheme::RL ? Arm::Right : Arm::Left;
     const Arm arm2 = s == GraspScheme::RL ? Arm::Left : Arm::Right;
-    if (const ArmDirectionGrid* g = findArmGrid(first, arm1, two.yaw[i])) b.pFirst.data()[i] = g->probability.data()[i];
-    if (const ArmDirectionGrid* g = findArmGrid(second, arm2, two.yaw[i])) b.pSecond.data()[i] = g->probability.data()[i];
-  }
-  refine(b.probability, occupancy, repeller);
-  refine(b.pFirst, occupancy, repeller);
-  refine(b.pSecond, occupancy, repeller);
-  for (std::size_t i = 0; i < geo.cellCount(); ++i)
-    if (!(b.probability.data()[i] > 0.0f)) b.requiredYaw.data()[i] = kNaN;
-  b.support = supportWindow(b.probability);
-  return b;
+    if (const ArmDirectionGrid* g = findArmGrid(first, arm1, two.yaw[i])) f1[i] = g->probability.data()[i];
+    if (const ArmDirectionGrid* g = findArmGrid(second, arm2, two.yaw[i])) f2[i] = g->probability.data()[i];
+  });
+  refine(b.probability, occupancy, repeller, window);
+  refine(b.pFirst, occupancy, repeller, window);
+  refine(b.pSecond, occupancy, repeller, window);
+  forEachCellIn(geo, window, [&](std::size_t i) {
+    if (!(p[i] > 0.0f)) yaw[i] = kNaN;
+  });
+  b.support = window;
 }
 
 PlanWorld makePlanWorld(const Scene& scene, const GridGeometry& geometry, double robotRadius,

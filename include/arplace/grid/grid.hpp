@@ -104,6 +104,8 @@ struct CellWindow {
   bool empty() const { return ix1 <= ix0 || iy1 <= iy0; }
   /// The smallest window holding both (an empty one adds nothing).
   CellWindow unite(const CellWindow& other) const;
+  /// The cells in both (empty when they do not overlap).
+  CellWindow intersect(const CellWindow& other) const;
   /// Every cell of `g`.
   static CellWindow all(const GridGeometry& g) { return {0, 0, g.width, g.height}; }
 };

@@ -237,9 +237,10 @@ class Session {
   ///         a session keeps
   void applyScene(const Scene& next);
 
-  /// Marks every stage stale and forgets the plans' travel-time fields: the next result()
-  /// recomputes everything (a full step with warm buffers, e.g. for benchmarks or after the models
-  /// changed on disk).
+  /// Marks every stage of the belief stale and forgets the plans' travel-time searches: the next
+  /// result() recomputes everything a belief can change (a full step with warm buffers, e.g. for
+  /// benchmarks or after the models changed on disk). The map's grown occupancy is kept: it
+  /// depends only on the map and the robot radius, which a session keeps.
   void invalidateAll();
 
   // ---- results ----

@@ -133,7 +133,8 @@ struct GraspPlaceGrid {
   Grid probability;               ///< final p (after obstacles and repeller), in [0, 1]
   Grid requiredYaw;               ///< final yaw the grasp needs [rad], NaN where p = 0
   std::vector<std::int8_t> arm;   ///< per cell: 0 = Arm::Right, 1 = Arm::Left, -1 where p = 0
-  /// supportWindow(probability) when known (makePlanObject sets it): the choices visit only it.
+  /// A window holding every cell with p > 0 when known (makePlanObject sets it): the choices visit
+  /// only it, and makePlanObjectInto clears only it when it re-uses the grids.
   std::optional<CellWindow> support;
 };
 
@@ -153,7 +154,7 @@ struct BothPlaceGrid {
   Grid pFirst;                        ///< the first object's factor x the same refinement (obstacles, repeller)
   Grid pSecond;                       ///< the second object's factor x the same refinement
   std::vector<GraspScheme> scheme;    ///< per cell; None where p12 = 0
-  std::optional<CellWindow> support;  ///< supportWindow(probability) when known (makeBothPlaceGrid)
+  std::optional<CellWindow> support;  ///< holds every cell with p12 > 0, when known (as GraspPlaceGrid's)
 };
 
 /// Builds a PlanObject from an ARPlace computed with QueryOptions::keepArmGrids. The refinements
@@ -163,12 +164,19 @@ struct BothPlaceGrid {
 /// @throws PreconditionError if the geometries differ or the arm grids are missing (with sources)
 PlanObject makePlanObject(const std::string& name, const ObjectArplace& arplace, const Grid* occupancy,
                           const Grid* repeller);
+/// makePlanObject into `out`, re-using its grids when they have the ARPlace's geometry: the same
+/// result, bit for bit, at the cost of the ARPlace's support (its window) rather than the grid's.
+void makePlanObjectInto(const std::string& name, const ObjectArplace& arplace, const Grid* occupancy,
+                        const Grid* repeller, PlanObject& out);
 
 /// Builds the two-object place from combineTwoObjects' result and the two ARPlaces it combined,
 /// with the same refinements applied (to p12 and to each factor) as makePlanObject.
 /// @throws PreconditionError if the geometries differ
 BothPlaceGrid makeBothPlaceGrid(const TwoObjectArplace& two, const ObjectArplace& first, const ObjectArplace& second,
                                 const Grid* occupancy, const Grid* repeller);
+/// makeBothPlaceGrid into `out`, re-using its grids as makePlanObjectInto does.
+void makeBothPlaceGridInto(const TwoObjectArplace& two, const ObjectArplace& first, const ObjectArplace& second,
+                           const Grid* occupancy, const Grid* repeller, BothPlaceGrid& out);
 
 /// The world the plans run in.
 struct PlanWorld {

@@ -81,7 +81,9 @@ void expectUtilityGrids(const Session& session, const Grid& seconds, const Grid&
     if (t == inf) {
       if (full < inf && probability.data()[i] > 0.0f) earliestUnreached = std::min(earliestUnreached, full);
       EXPECT_EQ(v, -inf);
-      if (u.byUtility.found) EXPECT_LT(fullU, u.byUtility.utility);
+      if (u.byUtility.found) {
+        EXPECT_LT(fullU, u.byUtility.utility);
+      }
     } else {
       ASSERT_EQ(t, full) << i;
       ASSERT_EQ(v, fullU) << i;
@@ -235,6 +237,14 @@ TEST(SessionOnAMap, TheMapIsComputedOnceAndEveryStageEqualsItsFullRecomputation)
   session.result();
   EXPECT_EQ(session.lastRecomputed().staticMap, 0);
   EXPECT_EQ(session.lastRecomputed().blocked, 0);
+  expectEqualsFullRecomputation(session);
+  // A full step recomputes every stage of the belief but not the map's grown occupancy.
+  session.invalidateAll();
+  session.result();
+  EXPECT_EQ(session.lastRecomputed().staticMap, 0);
+  EXPECT_EQ(session.lastRecomputed().occupancy, 1);
+  EXPECT_EQ(session.lastRecomputed().blocked, 1);
+  EXPECT_EQ(session.lastRecomputed().travelTime, 1);
   expectEqualsFullRecomputation(session);
   Scene other = session.scene();
   other.map->unknown = UnknownCells::Free;

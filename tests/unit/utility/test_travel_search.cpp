@@ -82,7 +82,9 @@ TEST(TravelSearch, ChoicesEqualTheCompleteFieldsForManyWeightsAndStarts) {
       search.start(w.blocked, start, m);
       double decidedAt = 0.0;
       expectSameChoice(search.bestByUtility(w.probability, w.yaw, t, e, {.decidedAt = &decidedAt}), grids.byUtility);
-      if (t.wTime == 0.0) EXPECT_EQ(decidedAt, kInf);  // no bound without time
+      if (t.wTime == 0.0) {
+        EXPECT_EQ(decidedAt, kInf);  // no bound without time
+      }
       if (!search.field().complete()) ++bounded;
       // (The cells of highest p are on the island: the search must complete to know they are not
       // reached.)
