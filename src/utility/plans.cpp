@@ -19,13 +19,8 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // The pipeline's refinement order: x (1 - p_O) (applyObstacles), then x p_R, on the cells of
 // `window` (outside it p is 0 and stays 0).
 void refine(Grid& g, const Grid* occupancy, const Grid* repeller, const CellWindow& window) {
-  float* const p = g.data().data();
-  const float* const o = occupancy != nullptr ? occupancy->data().data() : nullptr;
-  const float* const r = repeller != nullptr ? repeller->data().data() : nullptr;
-  forEachCellIn(g.geometry(), window, [&](std::size_t i) {
-    if (o != nullptr) p[i] *= 1.0f - std::clamp(o[i], 0.0f, 1.0f);
-    if (r != nullptr) p[i] *= r[i];
-  });
+  if (occupancy != nullptr) applyObstacles(g, *occupancy, window);
+  if (repeller != nullptr) multiplyInto(g, *repeller, window);
 }
 
 // NaN yaw and no arm where the final p is 0 (the cell offers no grasp), on the cells of `window`.
@@ -188,8 +183,11 @@ struct Evaluator {
   const PlanWorld& world;
   PlanFieldCache* cache = nullptr;
   int runs = 0;
-  // Searches this evaluation used, each counted once with the states it had settled before.
+  // Searches this evaluation used, each counted once with the states it had settled before, and
+  // the ones it started or took from the cache, kept alive until it ends (so that `used` can be
+  // read then).
   std::vector<std::pair<const TravelTimeSearch*, std::size_t>> used;
+  std::vector<std::shared_ptr<TravelTimeSearch>> held;
   TravelTimeSearch* fromRobot = nullptr;
   std::shared_ptr<TravelTimeSearch> toPutDownSearch;    // reversed model, started at the put-down pose
   std::shared_ptr<TravelTimeSearch> fromPutDownSearch;  // = toPutDownSearch when the model is its own reversal
@@ -219,6 +217,7 @@ struct Evaluator {
     f->start(world.blocked, start, model);
     ++runs;
     use(*f);
+    held.push_back(f);
     return f;
   }
 
@@ -229,6 +228,7 @@ struct Evaluator {
       PlanFieldAccess::count(*cache, f != nullptr);
       if (f) {
         use(*f);
+        held.push_back(f);
         return f;
       }
     }
@@ -540,9 +540,9 @@ void makePlanObjectInto(const std::string& name, const ObjectArplace& arplace, c
   if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the ARPlace's cells");
   for (const ArmDirectionGrid& d : arplace.armGrids)
     requireGeometry(d.probability, geo, "arm grids must match the ARPlace's cells");
-  // Every grid below is 0 outside the ARPlace's support (an arm grid is > 0 only where the
-  // ARPlace is, query.hpp), so the work is done on its window.
-  const CellWindow window = supportWindow(arplace.probability);
+  // Every grid below is 0 outside the ARPlace's support (ObjectArplace::support), so the work is
+  // done on its window.
+  const CellWindow window = supportWindow(arplace.probability, arplace.window());
   out.name = name;
   // Any arm: the object's own ARPlace and the source of each cell.
   GraspPlaceGrid& any = out.anyArm;
@@ -603,8 +603,9 @@ void makeBothPlaceGridInto(const TwoObjectArplace& two, const ObjectArplace& fir
                   "two-object ARPlace must have one scheme and yaw per cell");
   if (occupancy != nullptr) requireGeometry(*occupancy, geo, "occupancy grid must match the two-object grid");
   if (repeller != nullptr) requireGeometry(*repeller, geo, "repeller grid must match the two-object grid");
-  // The scheme is None wherever p12 = 0 (two_objects.hpp): the work is done on p12's window.
-  const CellWindow window = supportWindow(two.probability);
+  // The scheme is None wherever p12 = 0 (two_objects.hpp), and p12 > 0 only where both ARPlaces
+  // are: the work is done on p12's window.
+  const CellWindow window = supportWindow(two.probability, first.window().intersect(second.window()));
   const bool reuse = b.probability.geometry() == geo && b.requiredYaw.geometry() == geo && b.pFirst.geometry() == geo &&
                      b.pSecond.geometry() == geo && b.scheme.size() == geo.cellCount() && b.support;
   if (reuse) {
@@ -729,6 +730,7 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
     const auto make = [&] { return ev.newSearch(world.putDown, backwards ? back : world.motion); };
     std::shared_ptr<TravelTimeSearch> f = cache != nullptr ? PlanFieldAccess::putDown(*cache, backwards, make) : make();
     ev.use(*f);
+    ev.held.push_back(f);
     return f;
   };
   ev.toPutDownSearch = putDownSearch(true);
