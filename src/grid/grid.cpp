@@ -174,15 +174,17 @@ CellWindow CellWindow::unite(const CellWindow& other) const {
   return {std::min(ix0, other.ix0), std::min(iy0, other.iy0), std::max(ix1, other.ix1), std::max(iy1, other.iy1)};
 }
 
-CellWindow supportWindow(const Grid& grid) {
+CellWindow supportWindow(const Grid& grid) { return supportWindow(grid, CellWindow::all(grid.geometry())); }
+
+CellWindow supportWindow(const Grid& grid, const CellWindow& within) {
   const int w = grid.width();
-  const int h = grid.height();
+  const CellWindow c = within.intersect(CellWindow::all(grid.geometry()));
   const std::span<const float> d = grid.data();
-  CellWindow out{w, h, 0, 0};
-  for (int iy = 0; iy < h; ++iy) {
+  CellWindow out{w, grid.height(), 0, 0};
+  for (int iy = c.iy0; iy < c.iy1; ++iy) {
     const float* row = d.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(w);
     int first = -1, last = -1;
-    for (int ix = 0; ix < w; ++ix)
+    for (int ix = c.ix0; ix < c.ix1; ++ix)
       if (row[ix] > 0.0f) {
         if (first < 0) first = ix;
         last = ix;
@@ -195,6 +197,13 @@ CellWindow supportWindow(const Grid& grid) {
   }
   if (out.empty()) return {};
   return out;
+}
+
+float maxIn(const Grid& grid, const CellWindow& window) {
+  const float* const d = grid.data().data();
+  float m = 0.0f;
+  forEachCellIn(grid.geometry(), window, [&](std::size_t i) { m = d[i] > m ? d[i] : m; });
+  return m;
 }
 
 CellWindow CellWindow::intersect(const CellWindow& other) const {
@@ -249,6 +258,13 @@ void multiplyInto(Grid& acc, const Grid& other) {
   const float* o = other.data().data();
   const std::size_t n = acc.data().size();
   for (std::size_t i = 0; i < n; ++i) a[i] *= o[i];
+}
+
+void multiplyInto(Grid& acc, const Grid& other, const CellWindow& window) {
+  requireSameGeometry(acc, other);
+  float* a = acc.data().data();
+  const float* o = other.data().data();
+  forEachCellIn(acc.geometry(), window, [&](std::size_t i) { a[i] *= o[i]; });
 }
 
 void addScaledInto(Grid& acc, const Grid& other, float weight) {

@@ -54,8 +54,6 @@ using pipeline::VersionClock;
 
 constexpr std::string_view kSource = "session";
 
-double gridMax(const Grid& g) { return std::max(0.0, static_cast<double>(argmax(g).value)); }
-
 bool sameMatrix(const std::optional<Matrix2>& a, const std::optional<Matrix2>& b) {
   if (a.has_value() != b.has_value()) return false;
   return !a || *a == *b;
@@ -141,6 +139,7 @@ namespace pipeline {
 struct ArplaceValue {
   ObjectArplace arplace;
   Grid requiredYaw;      // requiredYawGrid(arplace)
+  CellWindow yawWritten; // the window requiredYaw was last written on (requiredYawGridInto)
   double basicMax = 0.0;  // highest p_S
 };
 
@@ -169,6 +168,7 @@ struct TwoValue {
   TwoObjectArplace two;
   Grid requiredYaw;      // twoObjectRequiredYaw(two)
   double basicMax = 0.0;
+  CellWindow support;    // holds every cell > 0 of two.probability
 };
 
 struct PairPlaceValue {
@@ -311,9 +311,9 @@ struct Session::State {
           QueryOptions q;
           q.keepArmGrids = armGrids;
           q.keepLayers = options.keepLayers;
-          v.arplace = computeObjectArplace(scene, catalog, o, world, q);
-          v.requiredYaw = requiredYawGrid(v.arplace);
-          v.basicMax = gridMax(v.arplace.probability);
+          computeObjectArplaceInto(scene, catalog, o, world, q, v.arplace);
+          requiredYawGridInto(v.arplace, v.requiredYaw, v.yawWritten);
+          v.basicMax = maxIn(v.arplace.probability, v.arplace.window());
         });
     return s.arplace.value;
   }
@@ -351,13 +351,20 @@ struct Session::State {
     return repeller.value;
   }
 
-  // p * (1 - p_O), then * p_R when there are failures (the order of the one-shot query).
-  void combine(const Grid& basic, const Grid& occ, const RepellerValue& rep, CombinedValue& out) const {
-    out.grid = basic;
-    if (options.obstacles) applyObstacles(out.grid, occ);
-    if (rep.active) multiplyInto(out.grid, rep.grid);
-    out.max = gridMax(out.grid);
-    out.support = supportWindow(out.grid);
+  // p * (1 - p_O), then * p_R when there are failures (the order of the one-shot query), on the
+  // window `basicSupport` that holds every cell > 0 of `basic` (out's grid re-used: only its old
+  // support is cleared).
+  void combine(const Grid& basic, const CellWindow& basicSupport, const Grid& occ, const RepellerValue& rep,
+               CombinedValue& out) const {
+    if (out.grid.geometry() == basic.geometry()) fillWindow(out.grid, out.support, 0.0f);
+    else out.grid.reset(basic.geometry(), 0.0f);
+    const float* const b = basic.data().data();
+    float* const p = out.grid.data().data();
+    forEachCellIn(basic.geometry(), basicSupport, [&](std::size_t i) { p[i] = b[i]; });
+    if (options.obstacles) applyObstacles(out.grid, occ, basicSupport);
+    if (rep.active) multiplyInto(out.grid, rep.grid, basicSupport);
+    out.max = maxIn(out.grid, basicSupport);
+    out.support = supportWindow(out.grid, basicSupport);
   }
 
   const CombinedValue& combined(const std::string& name) {
@@ -366,7 +373,7 @@ struct Session::State {
     const Grid& occ = occupancyGrid();
     const RepellerValue& rep = repellerFactor();
     run(s.combined, {s.arplace.version(), occupancy.version(), repeller.version()}, &SessionCounters::combined,
-        "obstacles", [&](CombinedValue& v) { combine(a.arplace.probability, occ, rep, v); });
+        "obstacles", [&](CombinedValue& v) { combine(a.arplace.probability, a.arplace.window(), occ, rep, v); });
     return s.combined.value;
   }
 
@@ -377,7 +384,9 @@ struct Session::State {
         &SessionCounters::twoObject, "two_objects", [&](TwoValue& v) {
           v.two = combineTwoObjects(a1.arplace, a2.arplace);
           v.requiredYaw = twoObjectRequiredYaw(v.two);
-          v.basicMax = gridMax(v.two.probability);
+          // p12 > 0 only where both ARPlaces are.
+          v.support = supportWindow(v.two.probability, a1.arplace.window().intersect(a2.arplace.window()));
+          v.basicMax = maxIn(v.two.probability, v.support);
         });
     return two.value;
   }
@@ -387,7 +396,7 @@ struct Session::State {
     const Grid& occ = occupancyGrid();
     const RepellerValue& rep = repellerFactor();
     run(pairCombined, {two.version(), occupancy.version(), repeller.version()}, &SessionCounters::pairCombined,
-        "two_objects", [&](CombinedValue& v) { combine(t.two.probability, occ, rep, v); });
+        "two_objects", [&](CombinedValue& v) { combine(t.two.probability, t.support, occ, rep, v); });
     return pairCombined.value;
   }
 

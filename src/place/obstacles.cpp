@@ -202,10 +202,14 @@ Grid obstacleProbability(const Scene& scene, const GridGeometry& world, const Ob
 }
 
 void applyObstacles(Grid& probability, const Grid& occupancy) {
+  applyObstacles(probability, occupancy, CellWindow::all(probability.geometry()));
+}
+
+void applyObstacles(Grid& probability, const Grid& occupancy, const CellWindow& window) {
   ARPLACE_REQUIRE(probability.geometry() == occupancy.geometry(), "obstacle grid must match the ARPlace's cells");
-  const std::span<float> p = probability.data();
-  const std::span<const float> o = occupancy.data();
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] *= 1.0f - std::clamp(o[i], 0.0f, 1.0f);
+  float* const p = probability.data().data();
+  const float* const o = occupancy.data().data();
+  forEachCellIn(probability.geometry(), window, [&](std::size_t i) { p[i] *= 1.0f - std::clamp(o[i], 0.0f, 1.0f); });
 }
 
 }  // namespace arplace

@@ -159,15 +159,45 @@ struct MergeScratch {
 
 ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
                                    const GridGeometry& world, const QueryOptions& options) {
+  ObjectArplace out;
+  computeObjectArplaceInto(scene, catalog, object, world, options, out);
+  return out;
+}
+
+namespace {
+
+// Makes `grid` and `label` 0 and -1 on `world`: by clearing `old` when they are on it already.
+void clearLabelledGrid(Grid& grid, std::vector<std::int16_t>& label, const GridGeometry& world, const CellWindow& old) {
+  if (grid.geometry() == world && label.size() == world.cellCount()) {
+    fillWindow(grid, old, 0.0f);
+    forEachCellIn(world, old, [&](std::size_t i) { label[i] = -1; });
+  } else {
+    grid.reset(world, 0.0f);
+    label.assign(world.cellCount(), -1);
+  }
+}
+
+}  // namespace
+
+void computeObjectArplaceInto(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
+                              const GridGeometry& world, const QueryOptions& options, ObjectArplace& out) {
   const auto overallStart = Clock::now();
   const Table* table = scene.findTable(object.table);
   if (table == nullptr)
     throw InvalidInput(scene.source, "objects." + object.name + ".on", "unknown table '" + object.table + "'");
   requireBoundedWork(scene, catalog, object, *table, world);
 
-  ObjectArplace out;
-  out.probability.reset(world, 0.0f);
-  out.label.assign(world.cellCount(), -1);
+  // The old grids, cleared on their support, are the buffers of the new ones.
+  const CellWindow old = out.window();
+  clearLabelledGrid(out.probability, out.label, world, old);
+  std::vector<ArmDirectionGrid> spareArmGrids = std::move(out.armGrids);
+  for (ArmDirectionGrid& g : spareArmGrids) clearLabelledGrid(g.probability, g.label, world, old);
+  out.armGrids.clear();
+  out.sources.clear();
+  out.layers.clear();
+  out.timingMs.clear();
+  out.edgesComputed = 0;
+  out.support.reset();  // until the end: a query that throws may leave any cell written
   for (const char* step : {"reconstruct", "sum", "kernel", "condition", "resample", "merge"}) out.timingMs[step] = 0.0;
 
   // One engine and one set of world-size scratch grids per thread, reused across queries: their
@@ -214,10 +244,15 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     if (slot < 0) {
       slot = static_cast<int>(out.armGrids.size());
       ArmDirectionGrid g;
+      if (!spareArmGrids.empty()) {
+        g = std::move(spareArmGrids.back());  // cleared above
+        spareArmGrids.pop_back();
+      } else {
+        g.probability.reset(world, 0.0f);
+        g.label.assign(world.cellCount(), -1);
+      }
       g.arm = scene.task.arms[armIndex];
       g.yaw = directionYaw[static_cast<std::size_t>(direction)];
-      g.probability.reset(world, 0.0f);
-      g.label.assign(world.cellCount(), -1);
       out.armGrids.push_back(std::move(g));
       if (slots.size() <= static_cast<std::size_t>(slot)) slots.emplace_back(world);
       slotTouched.push_back(0);
@@ -340,12 +375,15 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
     if (options.keepLayers) out.layers.push_back({"type_" + type, typeGrid});
     out.timingMs["merge"] += msSince(start);
   }
-  // Guard against float round-off of the weighted sum.
-  for (float& p : out.probability.data()) p = std::min(p, 1.0f);
-  for (ArmDirectionGrid& g : out.armGrids)
-    for (float& p : g.probability.data()) p = std::min(p, 1.0f);
+  // Guard against float round-off of the weighted sum (every cell > 0 is in the support).
+  out.support = scratch.written;
+  const auto clamp = [&](Grid& g) {
+    float* const p = g.data().data();
+    forEachCellIn(world, scratch.written, [&](std::size_t i) { p[i] = std::min(p[i], 1.0f); });
+  };
+  clamp(out.probability);
+  for (ArmDirectionGrid& g : out.armGrids) clamp(g.probability);
   out.timingMs["overall"] = msSince(overallStart);
-  return out;
 }
 
 BestPlace bestPlace(const ObjectArplace& arplace) { return bestPlace(arplace.probability, arplace); }

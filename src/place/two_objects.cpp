@@ -40,9 +40,8 @@ TwoObjectArplace combineTwoObjects(const ObjectArplace& first, const ObjectArpla
   out.yaw.assign(n, 0.0);
   out.first.assign(n, -1);
   out.second.assign(n, -1);
-  // p1 * p2 > 0 only where both objects' ARPlaces are (an arm grid is > 0 only where its
-  // object's probability is).
-  const CellWindow both = supportWindow(first.probability).intersect(supportWindow(second.probability));
+  // p1 * p2 > 0 only where both objects' ARPlaces are (ObjectArplace::support).
+  const CellWindow both = first.window().intersect(second.window());
   for (const ArmDirectionGrid& g1 : first.armGrids) {
     // Eq. 5.4: the other object with the other arm, facing the same way.
     const Arm other = g1.arm == Arm::Right ? Arm::Left : Arm::Right;

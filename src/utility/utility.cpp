@@ -401,6 +401,22 @@ void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, c
   });
 }
 
+void requiredYawGridInto(const ObjectArplace& arplace, Grid& out, CellWindow& written) {
+  const GridGeometry& g = arplace.probability.geometry();
+  ARPLACE_REQUIRE(arplace.label.size() == g.cellCount(), "ARPlace labels must have one entry per cell");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  if (out.geometry() == g) fillWindow(out, written, nan);
+  else out.reset(g, nan);
+  written = arplace.window();
+  float* const yaw = out.data().data();
+  forEachCellIn(g, written, [&](std::size_t i) {
+    const int label = arplace.label[i];
+    if (label < 0) return;
+    ARPLACE_REQUIRE(static_cast<std::size_t>(label) < arplace.sources.size(), "ARPlace label out of range");
+    yaw[i] = static_cast<float>(arplace.sources[static_cast<std::size_t>(label)].yaw);
+  });
+}
+
 Grid requiredYawGrid(const ObjectArplace& arplace) {
   const GridGeometry& g = arplace.probability.geometry();
   ARPLACE_REQUIRE(arplace.label.size() == g.cellCount(), "ARPlace labels must have one entry per cell");

@@ -125,6 +125,11 @@ void forEachCellIn(const GridGeometry& geometry, const CellWindow& window, F&& f
 
 /// The smallest window holding every cell > 0 (empty when there is none; NaN cells are not > 0).
 CellWindow supportWindow(const Grid& grid);
+/// The same when every cell > 0 lies in `within`: only its cells are visited.
+CellWindow supportWindow(const Grid& grid, const CellWindow& within);
+/// The largest value among the cells of `window` and 0 (NaN cells ignored): max(0, argmax) of a
+/// grid that is <= 0 outside the window.
+float maxIn(const Grid& grid, const CellWindow& window);
 
 /// Sets the cells of `window` (clipped to the grid) to `value`.
 void fillWindow(Grid& grid, const CellWindow& window, float value);
@@ -140,6 +145,9 @@ void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& othe
                      const CellWindow& window);
 /// acc *= other per cell.
 void multiplyInto(Grid& acc, const Grid& other);
+/// The same on the cells of `window` only (clipped to the grid): equal to the whole-grid version
+/// when acc is 0 outside the window and `other` finite.
+void multiplyInto(Grid& acc, const Grid& other, const CellWindow& window);
 /// acc += weight * other per cell.
 void addScaledInto(Grid& acc, const Grid& other, float weight);
 /// The same on the cells of `window` only (clipped to the grid): equal to the whole-grid version

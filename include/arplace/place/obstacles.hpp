@@ -109,5 +109,8 @@ Grid obstacleProbability(const Scene& scene, const GridGeometry& world, const Ob
 
 /// p = p_S * (1 - p_O) per cell (eq. 5.2). @throws PreconditionError if the geometries differ.
 void applyObstacles(Grid& probability, const Grid& occupancy);
+/// The same on the cells of `window` only (clipped to the grid): equal to the whole-grid version
+/// when `probability` is 0 outside the window.
+void applyObstacles(Grid& probability, const Grid& occupancy, const CellWindow& window);
 
 }  // namespace arplace

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,13 @@ struct ObjectArplace {
   std::vector<ArmDirectionGrid> armGrids;
   std::map<std::string, double> timingMs;  ///< reconstruct, sum, kernel, condition, resample, merge, overall
   int edgesComputed = 0;
+  /// A window of the world grid holding every cell > 0 of `probability` and of the arm grids (the
+  /// cells the edge ARPlaces reached; computeObjectArplace sets it): outside it every grid is 0
+  /// and every label -1, so the stages after the ARPlace work on it rather than on the whole map.
+  /// nullopt: not known (an ARPlace made by hand), the whole grid.
+  std::optional<CellWindow> support;
+  /// `support`, or the whole grid when it is not known.
+  CellWindow window() const { return support ? *support : CellWindow::all(probability.geometry()); }
 };
 
 /// The RFS localisation uncertainty of `robot` for an edge whose +dx axis has yaw `rfsYaw`.
@@ -70,6 +78,11 @@ RfsLocalization localizationInEdgeAxes(const RobotEstimate& robot, double rfsYaw
 /// @throws InvalidInput if the object's table, a type or a grasp is unknown to scene or catalog
 ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
                                    const GridGeometry& world, const QueryOptions& options = {});
+/// computeObjectArplace into `out`, re-using its grids when they are on `world` (clearing only its
+/// old support): the same ARPlace, bit for bit, without allocating world-size grids again.
+/// @throws as computeObjectArplace (`out` is then unspecified but valid)
+void computeObjectArplaceInto(const Scene& scene, const ModelCatalog& catalog, const SceneObject& object,
+                              const GridGeometry& world, const QueryOptions& options, ObjectArplace& out);
 
 /// The best cell of a probability grid with its source. Ties (a plateau of equal p) go to the tied
 /// cell deepest inside the plateau (grid.hpp argmaxDeepest), then to row-major order.

@@ -145,6 +145,10 @@ void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, c
 /// The required final yaw of each cell of an ARPlace: the yaw of a robot facing the edge that
 /// gave the cell its probability (ArplaceSource::yaw); NaN where the cell has no source (p = 0).
 Grid requiredYawGrid(const ObjectArplace& arplace);
+/// requiredYawGrid into `out`, on the ARPlace's support only: `written` is the window this function
+/// last wrote `out` on (cleared to NaN when `out` is on the ARPlace's cells, else `out` is made
+/// anew) and receives the new one. The same grid, bit for bit.
+void requiredYawGridInto(const ObjectArplace& arplace, Grid& out, CellWindow& written);
 
 /// Everything the query needs to report a utility-based ARPlace.
 struct PlaceUtility {

@@ -182,6 +182,54 @@ TEST(ObjectArplace, ArmGridsSplitTheArplaceByArmAndFacingDirection) {
   EXPECT_EQ(maxAbsDifference(a.probability, b.probability), 0.0);
 }
 
+void expectSameArplace(const ObjectArplace& a, const ObjectArplace& b) {
+  EXPECT_EQ(maxAbsDifference(a.probability, b.probability), 0.0);
+  EXPECT_EQ(a.label, b.label);
+  ASSERT_EQ(a.armGrids.size(), b.armGrids.size());
+  for (std::size_t k = 0; k < a.armGrids.size(); ++k) {
+    EXPECT_EQ(a.armGrids[k].arm, b.armGrids[k].arm);
+    EXPECT_EQ(a.armGrids[k].yaw, b.armGrids[k].yaw);
+    EXPECT_EQ(maxAbsDifference(a.armGrids[k].probability, b.armGrids[k].probability), 0.0);
+    EXPECT_EQ(a.armGrids[k].label, b.armGrids[k].label);
+  }
+  EXPECT_EQ(a.sources.size(), b.sources.size());
+  EXPECT_EQ(a.edgesComputed, b.edgesComputed);
+}
+
+TEST(ObjectArplace, TheSupportHoldsEveryCellAboveZeroAndReusedGridsGiveTheSameArplace) {
+  const ModelCatalog catalog = syntheticCatalog();
+  Scene scene = kitchen(Pose2{3.0, 2.0, 0.4}, 0.45, -0.25, 0.3);
+  const GridGeometry world = sceneGridGeometry(scene);
+  QueryOptions options;
+  options.keepArmGrids = true;
+  ObjectArplace reused;
+  computeObjectArplaceInto(scene, catalog, scene.objects.front(), world, options, reused);
+  ASSERT_TRUE(reused.support.has_value());
+  const CellWindow w = *reused.support;
+  EXPECT_FALSE(w.empty());
+  EXPECT_LT(static_cast<std::size_t>((w.ix1 - w.ix0) * (w.iy1 - w.iy0)), world.cellCount());
+  const auto inside = [&](std::size_t i) {
+    const int ix = static_cast<int>(i % static_cast<std::size_t>(world.width));
+    const int iy = static_cast<int>(i / static_cast<std::size_t>(world.width));
+    return ix >= w.ix0 && ix < w.ix1 && iy >= w.iy0 && iy < w.iy1;
+  };
+  for (std::size_t i = 0; i < world.cellCount(); ++i) {
+    bool positive = reused.probability.data()[i] > 0.0f;
+    for (const ArmDirectionGrid& g : reused.armGrids) positive = positive || g.probability.data()[i] > 0.0f;
+    ASSERT_TRUE(!positive || inside(i)) << i;
+  }
+  // Another object (fewer directions near an edge's middle), then one whose type is unknown (it
+  // throws half-way), then the first again: each equals a fresh computation.
+  Scene other = kitchen(Pose2{3.0, 2.0, 0.4}, 0.0, -0.3, 0.0);
+  computeObjectArplaceInto(other, catalog, other.objects.front(), world, options, reused);
+  expectSameArplace(reused, computeObjectArplace(other, catalog, other.objects.front(), world, options));
+  Scene bad = other;
+  bad.objects[0].types = {{"cup", 0.5}, {"teapot", 0.5}};
+  EXPECT_THROW(computeObjectArplaceInto(bad, catalog, bad.objects.front(), world, options, reused), InvalidInput);
+  computeObjectArplaceInto(scene, catalog, scene.objects.front(), world, options, reused);
+  expectSameArplace(reused, computeObjectArplace(scene, catalog, scene.objects.front(), world, options));
+}
+
 TEST(ObjectArplace, BestPlaceOfARefinedGridKeepsItsSource) {
   const ModelCatalog catalog = syntheticCatalog();
   const Scene scene = kitchen(Pose2{3.0, 2.0, 0.0}, 0.0, -0.2, 0.0);
