@@ -41,7 +41,8 @@ TravelCost TravelTimeSearch::costTo(int ix, int iy, double yaw) {
   const auto current = [&] { return std::isnan(yaw) ? field_.costAnyYaw(ix, iy) : field_.costTo(ix, iy, yaw); };
   TravelCost c = current();
   // No move enters a blocked cell: unreachable unless the robot stands in it.
-  if (!(c.seconds < kInf) && planner_.blocked(ix, iy) && !(field_.startCell().x() == ix && field_.startCell().y() == iy)) return c;
+  const bool startCell = field_.startCell().x() == ix && field_.startCell().y() == iy;
+  if (!(c.seconds < kInf) && planner_.blocked(ix, iy) && !startCell) return c;
   // A cost up to the searched time is exact. A later finite one is an upper bound: once every state
   // up to it is settled, the cheapest way to the cell is among them. An unreached cell is searched
   // for with doubling limits.
