@@ -217,6 +217,13 @@ void fillWindow(Grid& grid, const CellWindow& window, float value) {
   forEachCellIn(grid.geometry(), window, [&](std::size_t i) { g[i] = value; });
 }
 
+void refill(Grid& grid, const GridGeometry& geometry, float value, const CellWindow& written) {
+  if (grid.geometry() == geometry)
+    fillWindow(grid, written, value);
+  else
+    grid.reset(geometry, value);
+}
+
 void maxIntoLabelled(Grid& acc, std::span<std::int16_t> labels, const Grid& other, std::int16_t label,
                      const CellWindow& window) {
   requireSameGeometry(acc, other);

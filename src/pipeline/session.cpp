@@ -356,8 +356,7 @@ struct Session::State {
   // support is cleared).
   void combine(const Grid& basic, const CellWindow& basicSupport, const Grid& occ, const RepellerValue& rep,
                CombinedValue& out) const {
-    if (out.grid.geometry() == basic.geometry()) fillWindow(out.grid, out.support, 0.0f);
-    else out.grid.reset(basic.geometry(), 0.0f);
+    refill(out.grid, basic.geometry(), 0.0f, out.support);
     const float* const b = basic.data().data();
     float* const p = out.grid.data().data();
     forEachCellIn(basic.geometry(), basicSupport, [&](std::size_t i) { p[i] = b[i]; });

@@ -166,15 +166,10 @@ ObjectArplace computeObjectArplace(const Scene& scene, const ModelCatalog& catal
 
 namespace {
 
-// Makes `grid` and `label` 0 and -1 on `world`: by clearing `old` when they are on it already.
+// Makes `grid` and `label` 0 and -1 on `world`, clearing `old` when they are on it already.
 void clearLabelledGrid(Grid& grid, std::vector<std::int16_t>& label, const GridGeometry& world, const CellWindow& old) {
-  if (grid.geometry() == world && label.size() == world.cellCount()) {
-    fillWindow(grid, old, 0.0f);
-    forEachCellIn(world, old, [&](std::size_t i) { label[i] = -1; });
-  } else {
-    grid.reset(world, 0.0f);
-    label.assign(world.cellCount(), -1);
-  }
+  refill(grid, world, 0.0f, old);
+  refill(label, world, std::int16_t{-1}, old);
 }
 
 }  // namespace

@@ -38,17 +38,10 @@ void clearEmpty(GraspPlaceGrid& g, const CellWindow& window) {
 // Makes `g` a grid of no grasp on `geo` (p 0, yaw NaN, no arm): when its grids have that geometry
 // already, by clearing the window they were last written in.
 void clearGraspGrid(GraspPlaceGrid& g, const GridGeometry& geo) {
-  const bool reuse = g.probability.geometry() == geo && g.requiredYaw.geometry() == geo &&
-                     g.arm.size() == geo.cellCount() && g.support;
-  if (reuse) {
-    fillWindow(g.probability, *g.support, 0.0f);
-    fillWindow(g.requiredYaw, *g.support, kNaN);
-    forEachCellIn(geo, *g.support, [&](std::size_t i) { g.arm[i] = -1; });
-  } else {
-    g.probability.reset(geo, 0.0f);
-    g.requiredYaw.reset(geo, kNaN);
-    g.arm.assign(geo.cellCount(), -1);
-  }
+  const CellWindow written = g.support ? *g.support : CellWindow::all(geo);
+  refill(g.probability, geo, 0.0f, written);
+  refill(g.requiredYaw, geo, kNaN, written);
+  refill(g.arm, geo, std::int8_t{-1}, written);
   g.support.reset();
 }
 
@@ -606,21 +599,12 @@ void makeBothPlaceGridInto(const TwoObjectArplace& two, const ObjectArplace& fir
   // The scheme is None wherever p12 = 0 (two_objects.hpp), and p12 > 0 only where both ARPlaces
   // are: the work is done on p12's window.
   const CellWindow window = supportWindow(two.probability, first.window().intersect(second.window()));
-  const bool reuse = b.probability.geometry() == geo && b.requiredYaw.geometry() == geo && b.pFirst.geometry() == geo &&
-                     b.pSecond.geometry() == geo && b.scheme.size() == geo.cellCount() && b.support;
-  if (reuse) {
-    fillWindow(b.probability, *b.support, 0.0f);
-    fillWindow(b.requiredYaw, *b.support, kNaN);
-    fillWindow(b.pFirst, *b.support, 0.0f);
-    fillWindow(b.pSecond, *b.support, 0.0f);
-    forEachCellIn(geo, *b.support, [&](std::size_t i) { b.scheme[i] = GraspScheme::None; });
-  } else {
-    b.probability.reset(geo, 0.0f);
-    b.requiredYaw.reset(geo, kNaN);
-    b.pFirst.reset(geo, 0.0f);
-    b.pSecond.reset(geo, 0.0f);
-    b.scheme.assign(geo.cellCount(), GraspScheme::None);
-  }
+  const CellWindow written = b.support ? *b.support : CellWindow::all(geo);
+  refill(b.probability, geo, 0.0f, written);
+  refill(b.requiredYaw, geo, kNaN, written);
+  refill(b.pFirst, geo, 0.0f, written);
+  refill(b.pSecond, geo, 0.0f, written);
+  refill(b.scheme, geo, GraspScheme::None, written);
   const float* const p12 = two.probability.data().data();
   float* const p = b.probability.data().data();
   float* const yaw = b.requiredYaw.data().data();

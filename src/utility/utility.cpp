@@ -376,17 +376,10 @@ void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, c
                   "charge power must be > 0 when w_energy > 0");
   const GridGeometry& g = probability.geometry();
   const float inf = std::numeric_limits<float>::infinity();
-  Grid* const costGrids[] = {&out.costs.seconds, &out.costs.metres, &out.costs.radians, &out.joules};
-  const bool reuse = std::all_of(std::begin(costGrids), std::end(costGrids),
-                                 [&](const Grid* x) { return x->geometry() == g; }) &&
-                     out.utility.geometry() == g;
   // Only the cells the last call wrote differ from the fill values (UtilityGrids::written).
-  for (Grid* x : costGrids) {
-    if (reuse) fillWindow(*x, out.written, inf);
-    else x->reset(g, inf);
-  }
-  if (reuse) fillWindow(out.utility, out.written, -inf);
-  else out.utility.reset(g, -inf);
+  for (Grid* x : {&out.costs.seconds, &out.costs.metres, &out.costs.radians, &out.joules})
+    refill(*x, g, inf, out.written);
+  refill(out.utility, g, -inf, out.written);
   out.written = window;
   const std::span<const float> yaws = requiredYaw.data();
   const CellWriter cell(out, probability, weights, energy);
@@ -404,9 +397,7 @@ void utilityGridsWithin(const TravelTimeField& field, const Grid& probability, c
 void requiredYawGridInto(const ObjectArplace& arplace, Grid& out, CellWindow& written) {
   const GridGeometry& g = arplace.probability.geometry();
   ARPLACE_REQUIRE(arplace.label.size() == g.cellCount(), "ARPlace labels must have one entry per cell");
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  if (out.geometry() == g) fillWindow(out, written, nan);
-  else out.reset(g, nan);
+  refill(out, g, std::numeric_limits<float>::quiet_NaN(), written);
   written = arplace.window();
   float* const yaw = out.data().data();
   forEachCellIn(g, written, [&](std::size_t i) {

@@ -134,6 +134,21 @@ float maxIn(const Grid& grid, const CellWindow& window);
 /// Sets the cells of `window` (clipped to the grid) to `value`.
 void fillWindow(Grid& grid, const CellWindow& window, float value);
 
+/// Makes `grid` a grid of `value` on `geometry`, re-using its buffer: when it is on `geometry`
+/// already and holds `value` outside `written` (the cells its last use wrote), only `written` is
+/// filled; otherwise the whole grid is made anew.
+void refill(Grid& grid, const GridGeometry& geometry, float value, const CellWindow& written);
+/// The same for per-cell values kept beside a grid (labels, arms, schemes): filled on `written`
+/// when it has one entry per cell of `geometry`, else assigned anew.
+template <class T>
+void refill(std::vector<T>& cells, const GridGeometry& geometry, T value, const CellWindow& written) {
+  if (cells.size() != geometry.cellCount()) {
+    cells.assign(geometry.cellCount(), value);
+    return;
+  }
+  forEachCellIn(geometry, written, [&](std::size_t i) { cells[i] = value; });
+}
+
 /// acc = max(acc, other) per cell. @throws PreconditionError if the geometries differ.
 void maxInto(Grid& acc, const Grid& other);
 /// acc = max(acc, other) per cell, and labels[cell] = label where other is strictly larger.
