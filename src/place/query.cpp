@@ -130,17 +130,14 @@ struct MergeScratch {
   }
   // Clears what the query wrote.
   void clear() {
-    const auto clearIn = [&](auto& v, const CellWindow& w, auto value) {
-      forEachCellIn(geometry, w, [&](std::size_t i) { v[i] = value; });
-    };
-    fillWindow(typeGrid, written, 0.0f);
-    fillWindow(edgeWorld, written, 0.0f);
-    clearIn(bestContribution, written, 0.0f);
-    clearIn(typeLabel, written, std::int16_t{-1});
+    refill(typeGrid, geometry, 0.0f, written);
+    refill(edgeWorld, geometry, 0.0f, written);
+    refill(bestContribution, geometry, 0.0f, written);
+    refill(typeLabel, geometry, std::int16_t{-1}, written);
     for (Slot& s : slots) {
-      fillWindow(s.typeArm, s.written, 0.0f);
-      clearIn(s.typeArmLabel, s.written, std::int16_t{-1});
-      clearIn(s.bestContribution, s.written, 0.0f);
+      refill(s.typeArm, geometry, 0.0f, s.written);
+      refill(s.typeArmLabel, geometry, std::int16_t{-1}, s.written);
+      refill(s.bestContribution, geometry, 0.0f, s.written);
       s.written = {};
     }
     edgeWindow = typeWindow = written = {};
@@ -211,9 +208,6 @@ void computeObjectArplaceInto(const Scene& scene, const ModelCatalog& catalog, c
   // object and its uncertainty reach, not on the whole map (edgeWorld, typeGrid; per slot below).
   CellWindow& edgeWindow = scratch.edgeWindow;
   CellWindow& typeWindow = scratch.typeWindow;
-  const auto clearLabels = [&](std::vector<std::int16_t>& labels, const CellWindow& w) {
-    forEachCellIn(world, w, [&](std::size_t i) { labels[i] = -1; });
-  };
 
   // Facing directions of the table's edges: edges with one yaw share one arm grid (keepArmGrids).
   std::vector<int> edgeDirection(static_cast<std::size_t>(table->edgeCount()), 0);
@@ -264,14 +258,14 @@ void computeObjectArplaceInto(const Scene& scene, const ModelCatalog& catalog, c
       throw InvalidInput(scene.source, "objects." + object.name + ".types." + type, "type unknown to the model catalog");
     if (typeTouched) {
       fillWindow(typeGrid, typeWindow, 0.0f);
-      clearLabels(typeLabel, typeWindow);
+      refill(typeLabel, world, std::int16_t{-1}, typeWindow);
       typeWindow = {};
       typeTouched = false;
     }
     for (std::size_t k = 0; k < slotTouched.size(); ++k) {
       if (!slotTouched[k]) continue;
       fillWindow(slots[k].typeArm, slotWindow[k], 0.0f);
-      clearLabels(slots[k].typeArmLabel, slotWindow[k]);
+      refill(slots[k].typeArmLabel, world, std::int16_t{-1}, slotWindow[k]);
       slotWindow[k] = {};
       slotTouched[k] = 0;
     }

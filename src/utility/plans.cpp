@@ -47,11 +47,7 @@ void clearGraspGrid(GraspPlaceGrid& g, const GridGeometry& geo) {
 
 // The largest p of a grasp grid (0 when none is > 0), visiting its support when it is known.
 double maxProbability(const GraspPlaceGrid& g) {
-  if (!g.support) return std::max(0.0, static_cast<double>(argmax(g.probability).value));
-  const float* const p = g.probability.data().data();
-  float m = 0.0f;
-  forEachCellIn(g.probability.geometry(), *g.support, [&](std::size_t i) { m = std::max(m, p[i]); });
-  return m;
+  return maxIn(g.probability, g.support ? *g.support : CellWindow::all(g.probability.geometry()));
 }
 
 bool sameDirection(double a, double b) { return std::abs(normalizeAngle(a - b)) < 1e-6; }
@@ -182,10 +178,8 @@ struct Evaluator {
   std::vector<std::pair<const TravelTimeSearch*, std::size_t>> used;
   std::vector<std::shared_ptr<TravelTimeSearch>> held;
   TravelTimeSearch* fromRobot = nullptr;
-  std::shared_ptr<TravelTimeSearch> toPutDownSearch;    // reversed model, started at the put-down pose
-  std::shared_ptr<TravelTimeSearch> fromPutDownSearch;  // = toPutDownSearch when the model is its own reversal
-  TravelTimeSearch* toPutDown = nullptr;
-  TravelTimeSearch* fromPutDown = nullptr;
+  TravelTimeSearch* toPutDown = nullptr;    // reversed model, started at the put-down pose
+  TravelTimeSearch* fromPutDown = nullptr;  // = toPutDown when the model is its own reversal
   bool putDownBlocked = false;
   Index2 putDownCell = Index2(-1, -1);
 
@@ -717,11 +711,10 @@ TwoObjectPlans evaluatePlans(const PlanWorld& world, const PlanObject& first, co
     ev.held.push_back(f);
     return f;
   };
-  ev.toPutDownSearch = putDownSearch(true);
+  // (Evaluator::held keeps them alive.)
+  ev.toPutDown = putDownSearch(true).get();
   const bool symmetric = sameMotion(back, world.motion);
-  ev.fromPutDownSearch = symmetric ? ev.toPutDownSearch : putDownSearch(false);
-  ev.toPutDown = ev.toPutDownSearch.get();
-  ev.fromPutDown = ev.fromPutDownSearch.get();
+  ev.fromPutDown = symmetric ? ev.toPutDown : putDownSearch(false).get();
   ev.putDownCell = *geo.cellOf(world.putDown.translation());
   ev.putDownBlocked = world.blocked.at(ev.putDownCell(0), ev.putDownCell(1)) > 0.5f;
 
