@@ -20,10 +20,6 @@
 namespace arplace::cli {
 namespace {
 
-// Bounds of --repeller-radius [m]: a millimetre to far beyond any room.
-constexpr double kMinRepellerRadius = 0.001;
-constexpr double kMaxRepellerRadius = 100.0;
-
 struct QueryArgs {
   std::string scene;
   std::string object;
@@ -163,7 +159,7 @@ int runQuery(const QueryArgs& args) {
   if (args.plans && !scene.putDown)
     throw InvalidInput(args.scene, "put_down", "--plans needs a put-down pose (put_down: [x, y, yaw]), the scene has none");
 
-  const GridGeometry world = sceneGridGeometry(scene, 1.2);
+  const GridGeometry world = sceneGridGeometry(scene);
   if (args.plans && !world.cellOf(scene.putDown->translation())) {
     const Vector2 hi = world.upperCorner();
     char box[160];

@@ -84,7 +84,7 @@ int runTravelTime(const TravelTimeArgs& args) {
   const std::filesystem::path catalogPath = io::modelsDirectory(scene, args.scene) / "catalog.yaml";
   const ModelCatalog catalog = io::parseCatalog(io::readFile(catalogPath), catalogPath.string(), nullptr);
 
-  const GridGeometry world = sceneGridGeometry(scene, 1.2);
+  const GridGeometry world = sceneGridGeometry(scene);
   const auto outside = [&](const Vector2& p) { return !world.cellOf(p).has_value(); };
   const std::string box = "[" + formatNumber(world.origin.x()) + ", " + formatNumber(world.upperCorner().x()) +
                           "] x [" + formatNumber(world.origin.y()) + ", " + formatNumber(world.upperCorner().y()) + "]";

@@ -72,7 +72,93 @@ json plansJson(const TwoObjectPlans& plans) {
   return rows;
 }
 
+json planChoiceJson(const TwoObjectPlans& plans) {
+  const auto kind = [](const std::optional<PlanKind>& k) { return k ? json(std::string(toString(*k))) : json(nullptr); };
+  return {{"by_utility", kind(plans.best)},
+          {"by_threshold", kind(plans.byThreshold)},
+          {"two_object_p", plans.twoObjectP},
+          {"threshold", plans.threshold},
+          {"dijkstra_runs", plans.dijkstraRuns}};
+}
+
+// A place with its travel time and energy (null when the utility is unknown: byUtility not found).
+json placeJson(double x, double y, double yaw, double p, bool found, const PlaceChoice& byUtility) {
+  const bool withTravel = found && byUtility.found;
+  return {{"found", found},
+          {"x", found ? json(x) : json(nullptr)},
+          {"y", found ? json(y) : json(nullptr)},
+          {"yaw", found ? number(yaw) : json(nullptr)},
+          {"p", found ? json(p) : json(nullptr)},
+          {"utility", withTravel ? number(byUtility.utility) : json(nullptr)},
+          {"travel_s", withTravel ? number(byUtility.seconds) : json(nullptr)},
+          {"energy_j", withTravel ? number(byUtility.joules) : json(nullptr)}};
+}
+
+json countersJson(const SessionCounters& c) {
+  return {{"object_arplaces", c.objectArplaces}, {"occupancy", c.occupancy}, {"static_map", c.staticMap},
+          {"repeller", c.repeller},              {"combined", c.combined},   {"two_object", c.twoObject},
+          {"pair_combined", c.pairCombined},     {"blocked", c.blocked},     {"travel_time", c.travelTime},
+          {"utility", c.utility},                {"plan_inputs", c.planInputs}, {"plans", c.plans}};
+}
+
 }  // namespace
+
+std::string sessionResultToJson(const SessionResult& r) {
+  json objects = json::array();
+  for (const SessionObjectPlace& o : r.objects) {
+    json best = placeJson(o.best.x, o.best.y, o.best.yaw, o.best.p, o.best.found, o.byUtility);
+    const json source = sourceJson(o.source, o.best.found);  // kept: items() does not own it
+    for (const auto& [k, v] : source.items()) best[k] = v;
+    objects.push_back({{"object", o.object},
+                       {"best", best},
+                       {"best_by_utility", choiceJson(o.byUtility)},
+                       {"best_by_probability", choiceJson(o.byProbability)},
+                       {"p_max", o.pMax},
+                       {"p_basic_max", o.basicMax}});
+  }
+  json out = {{"objects", objects}};
+  if (r.pair) {
+    const SessionPairPlace& pr = *r.pair;
+    const TwoObjectBest& b = pr.best;
+    json best = placeJson(b.x, b.y, b.yaw, b.p, b.found, pr.byUtility);
+    best["scheme"] = b.found ? json(std::string(toString(pr.scheme))) : json(nullptr);
+    json parts = json::array();
+    const std::pair<const std::string*, const ArplaceSource*> sides[2] = {{&pr.first, &pr.firstSource},
+                                                                         {&pr.second, &pr.secondSource}};
+    const double factors[2] = {pr.pFirst, pr.pSecond};
+    const double alone[2] = {pr.firstAloneMax, pr.secondAloneMax};
+    for (int k = 0; k < 2; ++k) {
+      json j = sourceJson(*sides[k].second, b.found);
+      j["object"] = *sides[k].first;
+      j["p"] = factors[k];
+      j["p_single_max"] = alone[k];
+      parts.push_back(j);
+    }
+    best["objects"] = parts;
+    out["pair"] = {{"objects", {pr.first, pr.second}},
+                   {"best", best},
+                   {"best_by_utility", choiceJson(pr.byUtility)},
+                   {"best_by_probability", choiceJson(pr.byProbability)},
+                   {"p_max", pr.pMax},
+                   {"p_basic_max", pr.basicMax}};
+  } else {
+    out["pair"] = nullptr;
+  }
+  if (r.plans) {
+    out["plans"] = plansJson(*r.plans);
+    out["plan_choice"] = planChoiceJson(*r.plans);
+  } else {
+    out["plans"] = nullptr;
+    out["plan_choice"] = nullptr;
+  }
+  out["recomputed"] = countersJson(r.recomputed);
+  out["states_settled"] = r.statesSettled;
+  out["refresh_ms"] = r.refreshMs;
+  json timing = json::object();
+  for (const auto& [k, v] : r.stageMs) timing[k] = v;
+  out["stage_ms"] = timing;
+  return out.dump(2) + "\n";
+}
 
 std::string queryReportToJson(const QueryReport& r) {
   json best = {{"x", r.best.x}, {"y", r.best.y}, {"yaw", r.best.yaw}, {"p", r.best.p}, {"found", r.best.found}};
@@ -108,14 +194,7 @@ std::string queryReportToJson(const QueryReport& r) {
                     {"two_object_threshold", r.weights.twoObjectThreshold}};
   if (r.plans) {
     out["plans"] = plansJson(*r.plans);
-    const auto kind = [](const std::optional<PlanKind>& k) {
-      return k ? json(std::string(toString(*k))) : json(nullptr);
-    };
-    out["plan_choice"] = {{"by_utility", kind(r.plans->best)},
-                          {"by_threshold", kind(r.plans->byThreshold)},
-                          {"two_object_p", r.plans->twoObjectP},
-                          {"threshold", r.plans->threshold},
-                          {"dijkstra_runs", r.plans->dijkstraRuns}};
+    out["plan_choice"] = planChoiceJson(*r.plans);
   }
   const Diagnosis& d = r.diagnosisDetail;
   out["diagnosis_detail"] = {{"verdict", r.diagnosis},

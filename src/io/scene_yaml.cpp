@@ -399,8 +399,10 @@ Scene parseScene(std::string_view yaml, std::string_view source) {
   return scene;
 }
 
-Scene loadScene(const std::filesystem::path& path) {
-  Scene scene = parseScene(readFile(path), path.string());
+Scene loadScene(const std::filesystem::path& path) { return parseSceneAt(readFile(path), path); }
+
+Scene parseSceneAt(std::string_view yaml, const std::filesystem::path& path) {
+  Scene scene = parseScene(yaml, path.string());
   if (scene.map) {
     const std::filesystem::path file = mapFile(scene, path);
     try {

@@ -3,6 +3,7 @@
 /// JSON of query results (docs/design.md §6 `query --json`).
 
 #include "arplace/pipeline/report.hpp"
+#include "arplace/pipeline/session.hpp"
 
 #include <filesystem>
 #include <string>
@@ -31,5 +32,18 @@ namespace arplace::io {
 std::string queryReportToJson(const QueryReport& report);
 /// Writes it atomically ("-" writes to stdout).
 void saveQueryReport(const QueryReport& report, const std::filesystem::path& path);
+
+/// JSON of a session's result (pipeline/session.hpp), with the keys of the query JSON where they
+/// mean the same: {"objects": [{"object", "best": {"found", "x", "y", "yaw", "p", "utility",
+/// "travel_s", "energy_j", "arm", "edge", "grasp", "table", "type"}, "best_by_utility",
+/// "best_by_probability", "p_max", "p_basic_max"}, ...] (scene order), "pair": null | {"objects":
+/// [A, B], "best": {... as above without the source, "scheme", "objects": [{"object", "arm", "edge",
+/// "grasp", "table", "type", "p", "p_single_max"}, x2]}, "best_by_utility", "best_by_probability",
+/// "p_max", "p_basic_max"}, "plans": null | [...] and "plan_choice": null | {...} (as the query's),
+/// "recomputed": {"object_arplaces", "occupancy", "static_map", "repeller", "combined",
+/// "two_object", "pair_combined", "blocked", "travel_time", "utility", "plan_inputs", "plans"} (the
+/// stages this refresh recomputed, SessionCounters), "states_settled", "refresh_ms", "stage_ms":
+/// {...}}. Numbers that are not finite are null; a place that is not found has null coordinates.
+std::string sessionResultToJson(const SessionResult& result);
 
 }  // namespace arplace::io

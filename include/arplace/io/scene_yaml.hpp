@@ -23,6 +23,10 @@ Scene parseScene(std::string_view yaml, std::string_view source);
 /// directory) with io::loadRosMap into scene.map->cells.
 /// @throws arplace::InvalidInput; for the map: naming the scene, "map.file" and the map's own error
 Scene loadScene(const std::filesystem::path& path);
+/// loadScene of YAML text that was not read from `path` but stands for it (the Python module's
+/// Scene.from_dict): `path` names it in error messages and is what `map.file` is resolved against.
+/// @throws arplace::InvalidInput as loadScene
+Scene parseSceneAt(std::string_view yaml, const std::filesystem::path& path);
 /// YAML text of a scene that parseScene reads back to an equal scene (bit for bit: numbers in
 /// their shortest round-trip form). Every field is written.
 std::string sceneToYaml(const Scene& scene);

@@ -12,6 +12,11 @@
 
 namespace arplace {
 
+/// Bounds of a repeller radius that callers accept from users [m]: a millimetre to far beyond any
+/// room (`query --repeller-radius`, the Python module's repeller_radius).
+inline constexpr double kMinRepellerRadius = 0.001;
+inline constexpr double kMaxRepellerRadius = 100.0;
+
 /// Parameters of the repeller.
 struct RepellerOptions {
   double radius = 0.25;  ///< distance at which p_R reaches 1 [m] (Fig. 5.25: diameter 50 cm)

@@ -179,5 +179,75 @@ TEST(ResultJson, PlansAreAnArrayAThroughEWithTheirStepsAndTheChoice) {
   EXPECT_DOUBLE_EQ(j["plan_choice"]["two_object_p"].get<double>(), 0.608);
 }
 
+
+SessionResult sampleSessionResult(bool pair, bool found) {
+  SessionResult r;
+  SessionObjectPlace o;
+  o.object = "a";
+  o.best.found = found;
+  o.best.x = 2.375;
+  o.best.y = 1.725;
+  o.best.p = 0.6;
+  o.source = {"cup", "side", Arm::Right, "kitchen_table", 2, 0.0};
+  o.byUtility.found = found;
+  o.byUtility.utility = 14.5f;
+  o.byUtility.seconds = std::numeric_limits<float>::infinity();  // not finite: null
+  o.pMax = 0.6;
+  o.basicMax = 0.7;
+  r.objects = {o};
+  if (pair) {
+    SessionPairPlace p;
+    p.first = "a";
+    p.second = "b";
+    p.best.found = found;
+    p.best.x = 2.4;
+    p.best.p = 0.5;
+    p.scheme = GraspScheme::RL;
+    p.firstSource = o.source;
+    p.secondSource = {"glass", "top", Arm::Left, "kitchen_table", 2, 0.0};
+    p.pFirst = 0.8;
+    p.pSecond = 0.7;
+    p.firstAloneMax = 0.9;
+    p.secondAloneMax = 0.85;
+    r.pair = p;
+  }
+  r.recomputed.objectArplaces = 1;
+  r.recomputed.travelTime = 1;
+  r.statesSettled = 1234;
+  r.refreshMs = 2.5;
+  r.stageMs = {{"arplaces", 1.5}};
+  return r;
+}
+
+TEST(SessionResultJson, PlacesWithTheQueryKeysAndWhatWasRecomputed) {
+  const nlohmann::json j = nlohmann::json::parse(io::sessionResultToJson(sampleSessionResult(true, true)));
+  ASSERT_EQ(j["objects"].size(), 1u);
+  const nlohmann::json& best = j["objects"][0]["best"];
+  EXPECT_EQ(best["x"], 2.375);
+  EXPECT_EQ(best["arm"], "right");
+  EXPECT_EQ(best["edge"], 2);
+  EXPECT_EQ(best["utility"], 14.5);
+  EXPECT_TRUE(best["travel_s"].is_null());  // +inf
+  EXPECT_EQ(j["objects"][0]["p_basic_max"], 0.7);
+  EXPECT_EQ(j["pair"]["best"]["scheme"], "RL");
+  EXPECT_EQ(j["pair"]["best"]["objects"][1]["object"], "b");
+  EXPECT_EQ(j["pair"]["best"]["objects"][1]["arm"], "left");
+  EXPECT_EQ(j["pair"]["best"]["objects"][0]["p_single_max"], 0.9);
+  EXPECT_TRUE(j["plans"].is_null());
+  EXPECT_EQ(j["recomputed"]["object_arplaces"], 1);
+  EXPECT_EQ(j["recomputed"]["travel_time"], 1);
+  EXPECT_EQ(j["recomputed"]["occupancy"], 0);
+  EXPECT_EQ(j["states_settled"], 1234);
+  EXPECT_EQ(j["stage_ms"]["arplaces"], 1.5);
+}
+
+TEST(SessionResultJson, APlaceNotFoundHasNullCoordinatesAndNoPairIsNull) {
+  const nlohmann::json j = nlohmann::json::parse(io::sessionResultToJson(sampleSessionResult(false, false)));
+  const nlohmann::json& best = j["objects"][0]["best"];
+  EXPECT_EQ(best["found"], false);
+  for (const char* k : {"x", "y", "yaw", "p", "utility", "arm", "edge"}) EXPECT_TRUE(best[k].is_null()) << k;
+  EXPECT_TRUE(j["pair"].is_null());
+}
+
 }  // namespace
 }  // namespace arplace
