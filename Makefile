@@ -22,7 +22,8 @@ SANITIZE_CXXFLAGS ?= -O1 -gline-tables-only
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libcairo2-dev \
   libsqlite3-dev zlib1g-dev libpng-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
-  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libboost-dev
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libboost-dev \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml
 
 .PHONY: demo test check deps build release-tests sanitize fuzz consumer install bench clean datasets models
 
@@ -63,7 +64,8 @@ release-tests: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The library as a user gets it: installed to a prefix, found by find_package from two separate
-# projects, one with the core component alone (Eigen only), one with every component.
+# projects, one with the core component alone (Eigen only), one with every component; and the
+# installed Python module, imported from the prefix by an example.
 consumer: build
 	rm -rf $(BUILD)/install
 	cmake --install $(BUILD) --prefix $(BUILD)/install > /dev/null
@@ -73,11 +75,12 @@ consumer: build
 	done
 	./$(BUILD)/consumer_core/arplace_core_consumer
 	./$(BUILD)/consumer_full/arplace_consumer $(CURDIR)/$(BUILD)/install/share/arplace/models
+	PYTHONPATH=$(BUILD)/install/lib/python3/dist-packages /usr/bin/python3 -P examples/python/query_place.py
 
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_COMPILER=clang++ \
 	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_CXXFLAGS)" -DARPLACE_SANITIZE=ON -DARPLACE_FUZZ_COVERAGE=ON -DARPLACE_BUILD_FUZZ=ON \
-	  -DARPLACE_BUILD_BENCH=OFF -DARPLACE_TESTS=instrumented $(SANITIZE_FLAGS) $(CMAKE_FLAGS)
+	  -DARPLACE_BUILD_BENCH=OFF -DARPLACE_BUILD_PYTHON=OFF -DARPLACE_TESTS=instrumented $(SANITIZE_FLAGS) $(CMAKE_FLAGS)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 

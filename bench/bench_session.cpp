@@ -6,6 +6,8 @@
 // The models are the shipped ones (models/catalog.yaml, found from this file's location, or the
 // directory in $ARPLACE_MODELS); without them the synthetic in-code catalog (makeBenchCatalog).
 #include "arplace/io/catalog_yaml.hpp"
+#include "arplace/io/scene_yaml.hpp"
+#include "arplace/pipeline/report.hpp"
 #include "arplace/pipeline/session.hpp"
 #include "fixtures/benchmark.hpp"
 
@@ -104,6 +106,23 @@ void objectEstimate(benchmark::State& state) {
 
 }  // namespace
 
+// The one-shot query of the shipped kitchen (scenes/kitchen.scene.yaml), no diagnosis: the C++
+// side of the Python module's overhead (bench/python_overhead.py times arplace.query on the same).
+void kitchenSceneQuery(benchmark::State& state, const std::string& object) {
+  namespace fs = std::filesystem;
+  const arplace::Scene scene =
+      arplace::io::loadScene(fs::path(__FILE__).parent_path().parent_path() / "scenes" / "kitchen.scene.yaml");
+  arplace::AnswerOptions options;
+  options.diagnose = false;
+  for (auto _ : state) {
+    const arplace::QueryAnswer a = arplace::answerQuery(scene, catalog(), {object}, arplace::sceneGridGeometry(scene), options);
+    benchmark::DoNotOptimize(&a);
+  }
+  state.SetLabel("scenes/kitchen.scene.yaml, " + object + ", no diagnosis");
+}
+
+BENCHMARK_CAPTURE(kitchenSceneQuery, cup1, std::string("cup1"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(kitchenSceneQuery, obj2, std::string("obj2"))->Unit(benchmark::kMicrosecond);
 BENCHMARK(caseStudyStep)->Unit(benchmark::kMillisecond);
 BENCHMARK(caseStudyNewSession)->Unit(benchmark::kMillisecond);
 BENCHMARK(robotMoved)->Unit(benchmark::kMillisecond);

@@ -27,6 +27,13 @@ set(ARPLACE_FUZZED_MODULES base geometry grid gsm robot experience place utility
 # call).
 function(arplace_target_flags target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+  # Position-independent code for the Python module (CMakeLists.txt) without GCC's default of
+  # treating every exported function as interposable: that keeps the inlining, hence the
+  # floating-point results, of the code that is not position-independent (the bit-for-bit tests
+  # compare results of different code paths).
+  if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   get_target_property(type ${target} TYPE)
   if(type STREQUAL "STATIC_LIBRARY" OR type STREQUAL "SHARED_LIBRARY")
     set(scope PUBLIC)

@@ -43,3 +43,13 @@ if(NOT ARPLACE_TESTS STREQUAL "instrumented")
   arplace_target_flags(arplace_alloc_tests)
   add_test(NAME no_allocation_in_steady_state COMMAND arplace_alloc_tests)
 endif()
+
+# The Python module's tests (tests/python, pytest) and its examples (examples/python), run on the
+# module of this build by Debian's interpreter; uninstrumented (an instrumented extension would need
+# the sanitizer runtime preloaded into python3).
+if(TARGET arplace_python AND NOT ARPLACE_TESTS STREQUAL "instrumented")
+  add_test(NAME python_module
+    COMMAND ${ARPLACE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARPLACE_CLI=$<TARGET_FILE:arplace_cli>;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -45,14 +45,15 @@ Table readTable() {
 }
 
 // The module a repository path belongs to: include/arplace/<m>/..., src/<m>/..., tests/support/...
-// (support), other tests/... (tests), and the top folders apps, bench, fixtures, tools.
+// (support), other tests/... (tests), and the top folders apps, bench, fixtures, tools, python.
 std::optional<std::string> moduleOf(const fs::path& relative) {
   std::vector<std::string> parts;
   for (const fs::path& p : relative) parts.push_back(p.string());
   if (parts.size() >= 4 && parts[0] == "include" && parts[1] == "arplace") return parts[2];
   if (parts.size() >= 3 && parts[0] == "src") return parts[1];
   if (parts.size() >= 2 && parts[0] == "tests") return parts[1] == "support" ? "support" : "tests";
-  if (parts.size() >= 2 && (parts[0] == "apps" || parts[0] == "bench" || parts[0] == "fixtures" || parts[0] == "tools"))
+  if (parts.size() >= 2 && (parts[0] == "apps" || parts[0] == "bench" || parts[0] == "fixtures" || parts[0] == "tools" ||
+                              parts[0] == "python"))
     return parts[0];
   return std::nullopt;
 }
@@ -185,7 +186,7 @@ TEST(LayerTable, EveryIncludeFollowsTheTable) {
     const std::optional<std::string> from = moduleOf(file);
     if (!from) {
       violations.push_back(file.string() + ": code outside every module (src/<module>, include/arplace/<module>, "
-                           "apps, bench, fixtures, tools, tests)");
+                           "apps, bench, fixtures, tools, python, tests)");
       continue;
     }
     const std::vector<Include> includes = includesOf(file);

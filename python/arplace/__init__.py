@@ -1,0 +1,33 @@
+"""ARPlace: where a mobile manipulator should stand so that its next grasp succeeds.
+
+The Action-Related Places of Fedrizzi (TUM 2011) from Python: scenes, one-shot queries whose grids
+are read-only numpy views of the engine's buffers, and sessions that recompute only what an update
+touches. Units are metres, radians and seconds; poses are (x, y, yaw) in the world frame W of the
+scene (docs/design.md §2). See docs/python.md.
+"""
+
+from ._arplace import (
+    Catalog,
+    Error,
+    InvalidInput,
+    ModelError,
+    QueryResult,
+    Scene,
+    Session,
+    load_catalog,
+    load_scene,
+    query,
+)
+
+__all__ = [
+    "Catalog",
+    "Error",
+    "InvalidInput",
+    "ModelError",
+    "QueryResult",
+    "Scene",
+    "Session",
+    "load_catalog",
+    "load_scene",
+    "query",
+]

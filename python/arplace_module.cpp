@@ -1,0 +1,552 @@
+// The Python module `arplace` (docs/python.md): scenes, catalogs, one-shot queries with numpy views
+// of the engine's grids, and sessions. An adapter over the core and io: it computes nothing itself.
+//
+// Conventions of the bindings:
+//  - every computation runs with the GIL released (several Python threads may query at once; a
+//    Session serialises its own calls with a mutex);
+//  - grids of a query result are read-only numpy views of the result's buffers (no copy; the array
+//    keeps the result alive); grids of a session are copies (the session re-uses its buffers);
+//  - the reports are the JSON of the command line (io/result_json.hpp) as Python objects;
+//  - arplace::InvalidInput, ModelError and Error become arplace.InvalidInput, ModelError and Error
+//    with the command line's messages.
+
+#include "arplace/base/error.hpp"
+#include "arplace/io/catalog_yaml.hpp"
+#include "arplace/io/result_json.hpp"
+#include "arplace/io/scene_yaml.hpp"
+#include "arplace/io/strict_yaml.hpp"
+#include "arplace/pipeline/report.hpp"
+#include "arplace/pipeline/session.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace arplace::python {
+namespace {
+
+// What the errors of the bindings' own argument checks name as their source.
+constexpr const char* kSource = "arplace (Python)";
+// Nesting of a scene dictionary (the scene format nests at most four levels).
+constexpr int kMaxDictDepth = 32;
+
+// ---- scenes and catalogs --------------------------------------------------------------------
+
+/// A scene with the path its relative file names (models, map.file) are resolved against.
+struct PyScene {
+  Scene scene;
+  fs::path path;
+};
+
+struct PyCatalog {
+  ModelCatalog catalog;
+  fs::path directory;
+};
+
+// A Python value as YAML for the scene parser: strings always double-quoted (so a quoted number
+// stays an error, as in a file), numbers in Python's shortest round-trip form.
+void emitYaml(YAML::Emitter& out, py::handle value, const std::string& field, int depth) {
+  if (depth > kMaxDictDepth)
+    throw InvalidInput(kSource, field, "nested deeper than " + std::to_string(kMaxDictDepth) + " levels");
+  if (value.is_none()) {
+    out << YAML::Null;
+  } else if (py::isinstance<py::bool_>(value)) {
+    out << (value.cast<bool>() ? "true" : "false");
+  } else if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)) {
+    out << py::repr(value).cast<std::string>();
+  } else if (py::isinstance<py::str>(value)) {
+    out << YAML::DoubleQuoted << value.cast<std::string>();
+  } else if (py::isinstance<py::dict>(value)) {
+    out << YAML::BeginMap;
+    for (const auto& [k, v] : value.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(k))
+        throw InvalidInput(kSource, field, "keys must be strings, got " + py::repr(k).cast<std::string>());
+      const std::string key = k.cast<std::string>();
+      out << YAML::Key << key << YAML::Value;
+      emitYaml(out, v, field.empty() ? key : field + "." + key, depth + 1);
+    }
+    out << YAML::EndMap;
+  } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    out << YAML::Flow << YAML::BeginSeq;
+    int i = 0;
+    for (py::handle item : value) emitYaml(out, item, field + "[" + std::to_string(i++) + "]", depth + 1);
+    out << YAML::EndSeq;
+  } else if (py::hasattr(value, "tolist")) {  // numpy arrays and scalars
+    emitYaml(out, value.attr("tolist")(), field, depth);
+  } else {
+    throw InvalidInput(kSource, field.empty() ? "scene" : field,
+                       "cannot be given as " + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  }
+}
+
+PyScene sceneFromDict(const py::dict& d, const std::optional<std::string>& path) {
+  YAML::Emitter out;
+  emitYaml(out, d, "", 0);
+  const fs::path at = path ? fs::path(*path) : fs::current_path() / "scene.yaml";
+  std::string text = out.c_str();
+  py::gil_scoped_release release;
+  return PyScene{io::parseSceneAt(text, at), at};
+}
+
+std::vector<std::string> objectNames(const Scene& scene) {
+  std::vector<std::string> names;
+  for (const SceneObject& o : scene.objects) names.push_back(o.name);
+  return names;
+}
+
+py::dict geometryDict(const GridGeometry& g) {
+  py::dict d;
+  d["origin"] = py::make_tuple(g.origin.x(), g.origin.y());
+  d["resolution"] = g.resolution;
+  d["width"] = g.width;
+  d["height"] = g.height;
+  return d;
+}
+
+// ---- grids as numpy --------------------------------------------------------------------------
+
+// A read-only (height, width) float32 view of `grid`'s cells (row 0 at the grid origin, the
+// --grid layout) that keeps `owner` alive; None for an empty grid.
+py::object view(const Grid& grid, py::handle owner) {
+  if (grid.data().empty()) return py::none();
+  const GridGeometry& g = grid.geometry();
+  const auto h = static_cast<py::ssize_t>(g.height), w = static_cast<py::ssize_t>(g.width);
+  py::array_t<float> a({h, w}, {w * static_cast<py::ssize_t>(sizeof(float)), static_cast<py::ssize_t>(sizeof(float))},
+                       grid.data().data(), owner);
+  a.attr("flags").attr("writeable") = false;
+  return a;
+}
+
+// A session's grid copied while the GIL is released (the session re-uses its buffers); toArray
+// makes the writable numpy array once the GIL is held again.
+struct Cells {
+  std::vector<float> values;
+  GridGeometry geometry;
+};
+
+Cells cellsOf(const Grid& g) { return {std::vector<float>(g.data().begin(), g.data().end()), g.geometry()}; }
+
+py::object toArray(const Cells& cells) {
+  if (cells.values.empty()) return py::none();
+  py::array_t<float> a({static_cast<py::ssize_t>(cells.geometry.height), static_cast<py::ssize_t>(cells.geometry.width)});
+  std::copy(cells.values.begin(), cells.values.end(), a.mutable_data());
+  return a;
+}
+
+py::object fromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+// ---- queries ---------------------------------------------------------------------------------
+
+struct PyQueryResult {
+  QueryAnswer answer;
+  py::object report;  // the query JSON as Python objects, made on first use
+};
+
+const py::object& reportOf(PyQueryResult& r) {
+  if (!r.report) r.report = fromJson(io::queryReportToJson(r.answer.report));
+  return r.report;
+}
+
+std::vector<std::string> queriedObjects(const PyScene& s, const std::optional<std::string>& object,
+                                        const std::optional<std::vector<std::string>>& objects) {
+  if (object && objects) throw InvalidInput(kSource, "object/objects", "give one of them, not both");
+  if (objects) {
+    if (objects->size() != 2)
+      throw InvalidInput(kSource, "objects", "expected two object names, got " + std::to_string(objects->size()));
+    return *objects;
+  }
+  if (object) return {*object};
+  if (s.scene.objects.size() == 1) return {s.scene.objects.front().name};
+  std::string list;
+  for (const std::string& n : objectNames(s.scene)) list += (list.empty() ? "" : ", ") + n;
+  throw InvalidInput(s.path.string(), "objects", "object=NAME is required, the scene has: " + list);
+}
+
+// The catalog given, else the one of the scene's models directory, loaded into `loaded`.
+const ModelCatalog& catalogFor(const PyScene& s, const PyCatalog* catalog, std::optional<ModelCatalog>& loaded) {
+  if (catalog != nullptr) return catalog->catalog;
+  loaded = io::loadCatalog(io::modelsDirectory(s.scene, s.path));
+  return *loaded;
+}
+
+std::unique_ptr<PyQueryResult> query(const PyScene& s, const std::optional<std::string>& object,
+                                     const std::optional<std::vector<std::string>>& objects, const PyCatalog* catalog,
+                                     bool diagnose, bool layers, bool plans, bool completeTravel, double repellerRadius) {
+  const std::vector<std::string> names = queriedObjects(s, object, objects);
+  if (!(repellerRadius >= kMinRepellerRadius && repellerRadius <= kMaxRepellerRadius))
+    throw InvalidInput(kSource, "repeller_radius",
+                       "must be in [" + io::yaml::formatNumber(kMinRepellerRadius) + ", " + io::yaml::formatNumber(kMaxRepellerRadius) +
+                           "] m, got " + io::yaml::formatNumber(repellerRadius));
+  auto out = std::make_unique<PyQueryResult>();
+  py::gil_scoped_release release;
+  AnswerOptions options;
+  options.diagnose = diagnose;
+  options.keepLayers = layers;
+  options.plans = plans;
+  options.completeTravel = completeTravel || layers;
+  options.repellerOptions.radius = repellerRadius;
+  std::optional<ModelCatalog> loaded;
+  out->answer = answerQuery(s.scene, catalogFor(s, catalog, loaded), names, sceneGridGeometry(s.scene), options);
+  return out;
+}
+
+// ---- sessions --------------------------------------------------------------------------------
+
+// A Python value cast to T; a value of another type is InvalidInput naming the field.
+template <class T>
+T castField(py::handle v, const std::string& field, const char* expected) {
+  try {
+    return py::cast<T>(v);
+  } catch (const py::cast_error&) {
+    throw InvalidInput(kSource, field, std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
+  }
+}
+
+std::vector<std::vector<double>> matrixRows(py::handle v, const std::string& field) {
+  return castField<std::vector<std::vector<double>>>(v, field, "a matrix (a list of rows of numbers)");
+}
+
+Pose2 poseFrom(py::handle v, const std::string& field) {
+  const auto seq = castField<std::vector<double>>(v, field, "(x, y, yaw)");
+  if (seq.size() != 3) throw InvalidInput(kSource, field, "expected (x, y, yaw), got " + std::to_string(seq.size()) + " numbers");
+  return Pose2{seq[0], seq[1], seq[2]};
+}
+
+Vector2 pointFrom(py::handle v, const std::string& field) {
+  const auto seq = castField<std::vector<double>>(v, field, "(x, y)");
+  if (seq.size() != 2) throw InvalidInput(kSource, field, "expected (x, y), got " + std::to_string(seq.size()) + " numbers");
+  return Vector2(seq[0], seq[1]);
+}
+
+// A square matrix of size 2 or 3 as a 3x3 (a 2x2 has zero yaw entries, as in the scene file).
+Matrix3 covarianceFrom(py::handle v, const std::string& field, bool allowTwo) {
+  const auto rows = matrixRows(py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
+  const std::size_t n = rows.size();
+  const bool square = std::all_of(rows.begin(), rows.end(), [&](const auto& r) { return r.size() == n; });
+  if (!square || !(n == 3 || (allowTwo && n == 2)))
+    throw InvalidInput(kSource, field, allowTwo ? "expected a 2x2 or 3x3 matrix" : "expected a 3x3 matrix");
+  Matrix3 m = Matrix3::Zero();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) m(static_cast<int>(i), static_cast<int>(j)) = rows[i][j];
+  return m;
+}
+
+Matrix2 covariance2From(py::handle v, const std::string& field) {
+  const auto rows = matrixRows(py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
+  if (rows.size() != 2 || rows[0].size() != 2 || rows[1].size() != 2) throw InvalidInput(kSource, field, "expected a 2x2 matrix");
+  Matrix2 m;
+  m << rows[0][0], rows[0][1], rows[1][0], rows[1][1];
+  return m;
+}
+
+template <class T>
+T* findNamed(std::vector<T>& items, const std::string& name) {
+  for (T& t : items)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+class PySession {
+  // Runs f with the GIL released and the session locked.
+  template <class F>
+  auto locked(F&& f) {
+    py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return f();
+  }
+
+ public:
+  PySession(const PyScene& s, const PyCatalog* catalog, std::optional<std::vector<std::string>> places,
+            std::optional<std::vector<std::string>> pair, bool completeTravel)
+      : path_(s.path) {
+    std::optional<ModelCatalog> loaded;
+    const ModelCatalog& c = catalogFor(s, catalog, loaded);
+    SessionOptions options;
+    options.places = std::move(places);
+    if (pair) {
+      if (pair->size() != 2) throw InvalidInput(kSource, "pair", "expected two object names");
+      options.pair = std::move(*pair);
+    }
+    options.completeTravel = completeTravel;
+    py::gil_scoped_release release;
+    session_ = std::make_unique<Session>(s.scene, c, std::move(options));
+  }
+
+  // Every change is made to a copy of the belief, then applied at once (Session::applyScene): a
+  // bad field changes nothing.
+  void update(const py::kwargs& changes) {
+    Scene next = locked([&] { return session_->scene(); });
+    for (const auto& [k, v] : changes) {
+      const std::string key = k.cast<std::string>();
+      if (key == "robot_pose") {
+        next.robot.pose = poseFrom(v, key);
+      } else if (key == "robot_covariance") {
+        next.robot.covariance = covarianceFrom(v, key, true);
+      } else if (key == "objects") {
+        for (const auto& [name, fields] : castField<py::dict>(v, key, "a dict")) updateObject(next, name.cast<std::string>(), castField<py::dict>(fields, key, "a dict"));
+      } else if (key == "add_obstacles") {
+        for (py::handle o : castField<py::list>(v, key, "a list")) next.obstacles.push_back(obstacleFrom(castField<py::dict>(o, key, "a dict")));
+      } else if (key == "remove_obstacles") {
+        for (py::handle o : castField<py::list>(v, key, "a list")) {
+          const std::string name = castField<std::string>(o, key, "a name");
+          const auto it = std::find_if(next.obstacles.begin(), next.obstacles.end(), [&](const Obstacle& x) { return x.name == name; });
+          if (it == next.obstacles.end()) throw InvalidInput(kSource, "remove_obstacles", "no obstacle named '" + name + "'");
+          next.obstacles.erase(it);
+        }
+      } else if (key == "move_obstacles") {
+        for (const auto& [name, pose] : castField<py::dict>(v, key, "a dict")) {
+          Obstacle* o = findNamed(next.obstacles, name.cast<std::string>());
+          if (o == nullptr) throw InvalidInput(kSource, "move_obstacles", "no obstacle named '" + name.cast<std::string>() + "'");
+          o->pose = poseFrom(pose, "move_obstacles." + o->name);
+        }
+      } else if (key == "failures") {
+        for (py::handle f : castField<py::list>(v, key, "a list")) next.failures.push_back(pointFrom(f, key));
+      } else if (key == "clear_failures") {
+        if (castField<bool>(v, key, "True or False")) next.failures.clear();
+      } else if (key == "scene") {
+        next = castField<const PyScene&>(v, key, "an arplace.Scene").scene;
+      } else {
+        throw InvalidInput(kSource, key,
+                           "unknown update; known: robot_pose, robot_covariance, objects, add_obstacles, "
+                           "remove_obstacles, move_obstacles, failures, clear_failures, scene");
+      }
+    }
+    locked([&] {
+      session_->applyScene(next);
+      return 0;
+    });
+  }
+
+  py::object result() {
+    std::string text = locked([&] { return io::sessionResultToJson(session_->result()); });
+    return fromJson(text);
+  }
+
+  py::object grid(const std::optional<std::string>& object) {
+    return toArray(locked([&] {
+      requirePair(object);
+      session_->result();
+      return cellsOf(object ? session_->combined(*object) : session_->pairCombined());
+    }));
+  }
+
+  py::object utility(const std::optional<std::string>& object) {
+    return toArray(locked([&] {
+      requirePair(object);
+      session_->result();
+      return cellsOf(object ? session_->utility(*object) : session_->pairUtility());
+    }));
+  }
+
+  PyScene scene() {
+    return locked([&] { return PyScene{session_->scene(), path_}; });
+  }
+  py::dict world() {
+    const GridGeometry g = locked([&] { return session_->world(); });
+    return geometryDict(g);
+  }
+
+ private:
+  void requirePair(const std::optional<std::string>& object) const {
+    if (!object && session_->pairObjects().empty())
+      throw InvalidInput(kSource, "object", "the session has no pair: name an object");
+  }
+
+  static void updateObject(Scene& next, const std::string& name, const py::dict& fields) {
+    SceneObject* o = findNamed(next.objects, name);
+    if (o == nullptr) throw InvalidInput(kSource, "objects", "no object named '" + name + "'");
+    for (const auto& [k, v] : fields) {
+      const std::string key = k.cast<std::string>();
+      const std::string field = "objects." + name + "." + key;
+      if (key == "position") {
+        o->position = pointFrom(v, field);
+      } else if (key == "yaw") {
+        o->yaw = v.is_none() ? std::nullopt : std::optional<double>(castField<double>(v, field, "a number or None"));
+      } else if (key == "covariance") {
+        o->covariance = covarianceFrom(v, field, true);
+      } else if (key == "types") {
+        o->types.clear();
+        for (const auto& [t, p] : castField<py::dict>(v, field, "a dict type -> probability"))
+          o->types.emplace_back(castField<std::string>(t, field, "a type name"), castField<double>(p, field, "a number"));
+      } else {
+        throw InvalidInput(kSource, field, "unknown field; known: position, yaw, covariance, types");
+      }
+    }
+  }
+
+  static Obstacle obstacleFrom(const py::dict& d) {
+    Obstacle o;
+    for (const auto& [k, v] : d) {
+      const std::string key = k.cast<std::string>();
+      if (key == "name") o.name = castField<std::string>(v, "add_obstacles.name", "a name");
+      else if (key == "pose") o.pose = poseFrom(v, "add_obstacles.pose");
+      else if (key == "length") o.length = castField<double>(v, "add_obstacles.length", "a number [m]");
+      else if (key == "width") o.width = castField<double>(v, "add_obstacles.width", "a number [m]");
+      else if (key == "covariance") o.covariance = covariance2From(v, "add_obstacles.covariance");
+      else throw InvalidInput(kSource, "add_obstacles." + key, "unknown field; known: name, pose, length, width, covariance");
+    }
+    if (o.name.empty()) throw InvalidInput(kSource, "add_obstacles.name", "every obstacle needs a name");
+    return o;
+  }
+
+  std::unique_ptr<Session> session_;
+  fs::path path_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+}  // namespace arplace::python
+
+PYBIND11_MODULE(_arplace, m) {
+  using namespace arplace;
+  using namespace arplace::python;
+  m.doc() = "ARPlace: where a mobile manipulator should stand so that its next grasp succeeds (docs/python.md)";
+
+  // Errors, with the command line's messages (exit 2: InvalidInput, exit 3: ModelError).
+  static py::exception<Error> error(m, "Error");
+  static py::exception<InvalidInput> invalid(m, "InvalidInput", error.ptr());
+  static py::exception<ModelError> model(m, "ModelError", error.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InvalidInput& e) {
+      invalid(e.what());
+    } catch (const ModelError& e) {
+      model(e.what());
+    } catch (const Error& e) {
+      error(e.what());
+    } catch (const PreconditionError& e) {
+      error((std::string("internal error: ") + e.what()).c_str());
+    }
+  });
+
+  py::class_<PyScene>(m, "Scene", "A scene (docs/design.md §4): robot estimate, tables, obstacles, objects, map.")
+      .def_static("from_dict", &sceneFromDict, py::arg("scene"), py::arg("path") = py::none(),
+                  "A scene from a dict with the fields of a *.scene.yaml file, validated by the same code with "
+                  "the same messages. `path` stands for the file: relative `models` and `map.file` are resolved "
+                  "against its directory (default: ./scene.yaml).")
+      .def_property_readonly("objects", [](const PyScene& s) { return objectNames(s.scene); },
+                             "the object names, in scene order")
+      .def_property_readonly("path", [](const PyScene& s) { return s.path.string(); },
+                             "the file the scene was read from (or stands for)")
+      .def_property_readonly("grid", [](const PyScene& s) { return geometryDict(sceneGridGeometry(s.scene)); },
+                             "the world grid of a query: origin (x, y) [m] of cell (0, 0)'s corner, resolution [m], "
+                             "width, height [cells]")
+      .def_property_readonly("models_directory",
+                             [](const PyScene& s) { return io::modelsDirectory(s.scene, s.path).string(); })
+      .def("to_yaml", [](const PyScene& s) { return io::sceneToYaml(s.scene); },
+           "the scene as *.scene.yaml text (read back to an equal scene)")
+      .def("__repr__", [](const PyScene& s) {
+        return "<arplace.Scene " + s.path.string() + ": " + std::to_string(s.scene.objects.size()) + " objects>";
+      });
+
+  m.def(
+      "load_scene",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return PyScene{io::loadScene(path), path};
+      },
+      py::arg("path"), "Reads a *.scene.yaml file and the map it names. Raises InvalidInput naming file and field.");
+
+  py::class_<PyCatalog>(m, "Catalog", "The models a scene's objects are grasped with (models/catalog.yaml).")
+      .def_property_readonly("directory", [](const PyCatalog& c) { return c.directory.string(); })
+      .def_property_readonly("robot_radius", [](const PyCatalog& c) { return c.catalog.robotRadius; }, "[m]")
+      .def_property_readonly("types", [](const PyCatalog& c) { return c.catalog.typeGrasps; },
+                             "object type -> its grasps");
+  m.def(
+      "load_catalog",
+      [](const std::string& directory) {
+        py::gil_scoped_release release;
+        return PyCatalog{io::loadCatalog(directory), directory};
+      },
+      py::arg("directory"), "Loads DIR/catalog.yaml and its models. Raises InvalidInput, ModelError (a model file).");
+
+  py::class_<PyQueryResult>(m, "QueryResult", "The answer of query(): grids as read-only numpy views, the report.")
+      .def_property_readonly("grid", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.probability, self); },
+                             "final probability of success per cell, float32 (height, width), row 0 at the grid "
+                             "origin (the --grid layout): obstacles and repeller applied")
+      .def_property_readonly("basic", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.basic, self); },
+                             "p_S (or p12 for two objects) before obstacles and repeller")
+      .def_property_readonly("occupancy", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.occupancy, self); },
+                             "p_O, the probability that the robot at a cell overlaps an obstacle")
+      .def_property_readonly("utility", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.utility, self); },
+                             "eq. 6.1 per cell [s], -inf where p = 0 or unreachable (None without utility)")
+      .def_property_readonly("travel_time",
+                             [](py::object self) { return view(self.cast<PyQueryResult&>().answer.travelSeconds, self); },
+                             "travel time to each cell with the yaw its grasp needs [s], +inf unreachable")
+      .def_property_readonly("layers",
+                             [](py::object self) {
+                               py::dict d;
+                               for (const Layer& l : self.cast<PyQueryResult&>().answer.layers) d[py::str(l.name)] = view(l.grid, self);
+                               return d;
+                             },
+                             "with query(layers=True): every intermediate grid by name (per edge, arm and type, "
+                             "merged, unoccupied, repeller, combined), pipeline order")
+      .def_property_readonly("report", [](PyQueryResult& r) { return reportOf(r); },
+                             "the whole report: the JSON of `arplace query --json` as Python objects")
+      .def_property_readonly("best", [](PyQueryResult& r) { return py::object(reportOf(r)["best"]); },
+                             "the best place: x, y [m], yaw [rad] in the world frame, p, utility [s], arm, edge, "
+                             "grasp, table, type, travel_s, energy_j (query JSON's `best`)")
+      .def_property_readonly("p_max", [](const PyQueryResult& r) { return r.answer.report.pMax; })
+      .def_property_readonly("diagnosis", [](const PyQueryResult& r) { return r.answer.report.diagnosis; },
+                             "ok | reperceive_object | relocalize | task_difficult")
+      .def_property_readonly("timings", [](const PyQueryResult& r) { return r.answer.report.timingMs; },
+                             "[ms] per stage, and overall (the report's timing_ms)")
+      .def_property_readonly("plans", [](PyQueryResult& r) {
+        const auto rep = py::reinterpret_borrow<py::dict>(reportOf(r));
+        return rep.contains("plans") ? py::object(rep["plans"]) : py::none();
+      }, "with query(objects=[a, b], plans=True): plans A-E (Fig. 7.15)")
+      .def_property_readonly("geometry", [](const PyQueryResult& r) { return geometryDict(r.answer.probability.geometry()); },
+                             "origin (x, y) [m], resolution [m], width, height of the grids")
+      .def_property_readonly("origin", [](const PyQueryResult& r) {
+        const GridGeometry& g = r.answer.probability.geometry();
+        return py::make_tuple(g.origin.x(), g.origin.y());
+      }, "world (x, y) [m] of the outer corner of cell (0, 0)")
+      .def_property_readonly("resolution", [](const PyQueryResult& r) { return r.answer.probability.geometry().resolution; },
+                             "cell size [m]")
+      .def_property_readonly("extent", [](const PyQueryResult& r) {
+        const GridGeometry& g = r.answer.probability.geometry();
+        const Vector2 hi = g.upperCorner();
+        return py::make_tuple(g.origin.x(), hi.x(), g.origin.y(), hi.y());
+      }, "(x_min, x_max, y_min, y_max) [m], for matplotlib's imshow(origin='lower', extent=...)");
+
+  m.def("query", &query, py::arg("scene"), py::arg("object") = py::none(), py::arg("objects") = py::none(),
+        py::arg("catalog") = nullptr, py::kw_only(), py::arg("diagnose") = true, py::arg("layers") = false,
+        py::arg("plans") = false, py::arg("complete_travel") = false, py::arg("repeller_radius") = 0.25,
+        "The ARPlace of one object (object=NAME) or the two-object place (objects=[A, B]): `arplace query`. "
+        "The catalog defaults to the scene's models directory. Releases the GIL.");
+
+  py::class_<PySession>(m, "Session",
+                        "A belief updated incrementally (least commitment, ch. 7): only what an update touches is "
+                        "recomputed. Safe to share between threads (calls are serialised).")
+      .def(py::init<const PyScene&, const PyCatalog*, std::optional<std::vector<std::string>>,
+                    std::optional<std::vector<std::string>>, bool>(),
+           py::arg("scene"), py::arg("catalog") = nullptr, py::kw_only(), py::arg("places") = py::none(),
+           py::arg("pair") = py::none(), py::arg("complete_travel") = false)
+      .def("update", &PySession::update,
+           "Changes the belief, all at once or not at all: robot_pose=(x, y, yaw), robot_covariance (2x2 or "
+           "3x3), objects={name: {position, yaw, covariance, types}}, add_obstacles=[{name, pose, length, "
+           "width, covariance}], remove_obstacles=[names], move_obstacles={name: pose}, failures=[(x, y)], "
+           "clear_failures=True, scene=Scene (the next belief).")
+      .def("result", &PySession::result,
+           "Recomputes what the updates made stale: a dict with every object's best place, the pair's, the "
+           "plans, `recomputed` (the stages this refresh recomputed), states_settled, refresh_ms, stage_ms.")
+      .def("grid", &PySession::grid, py::arg("object") = py::none(),
+           "a copy of the object's final probability grid (None: the pair's), float32 (height, width)")
+      .def("utility", &PySession::utility, py::arg("object") = py::none(),
+           "a copy of the object's utility grid [s] (None: the pair's)")
+      .def_property_readonly("scene", &PySession::scene, "the current belief (a copy)")
+      .def_property_readonly("world", &PySession::world, "the session's world grid");
+}
