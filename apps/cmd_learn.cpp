@@ -37,16 +37,6 @@ struct LearnArgs {
   bool noEvaluation = false;
 };
 
-std::vector<Experience> readStore(const LearnArgs& args) {
-  const std::filesystem::path path(args.store);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InvalidInput(args.store, "--store", "no such file (an SQLite experience store, a .csv or a .csv.gz file)");
-  if (io::isExperienceCsvPath(path)) return io::readExperienceCsv(path);
-  const io::ExperienceStore store(path, io::StoreAccess::Read);
-  return store.read(args.grasp, armFromString(args.arm));
-}
-
 std::vector<Polygon> alignedPolygons(const Alignment& a) {
   std::vector<Polygon> out;
   for (Eigen::Index c = 0; c < a.landmarks.cols(); ++c) out.push_back(landmarkPolygon(a.landmarks, c));
@@ -132,7 +122,7 @@ int runLearn(const LearnArgs& args) {
   options.source = args.store;
 
   auto t = std::chrono::steady_clock::now();
-  std::vector<Experience> rows = readStore(args);
+  std::vector<Experience> rows = io::readExperience(args.store, args.grasp, arm, "--store");
   const double readSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   const LearnResult result = learnModel(rows, options);
   io::saveModel(result.model, args.out);

@@ -80,25 +80,31 @@ ModelCatalog parseCatalog(std::string_view yaml, std::string_view source,
   return catalog;
 }
 
-ModelCatalog loadCatalog(const std::filesystem::path& dir) {
-  const std::filesystem::path file = dir / "catalog.yaml";
+ModelCatalog buildCatalog(std::string_view yaml, std::string_view source, const CatalogModelSource& modelFor) {
   std::map<std::string, std::map<Arm, std::string>> files;
-  ModelCatalog catalog = parseCatalog(readFile(file), file.string(), &files);
+  ModelCatalog catalog = parseCatalog(yaml, source, &files);
+  const std::string listing(source);
   for (const auto& [grasp, arms] : files) {
     for (const auto& [arm, name] : arms) {
-      const std::filesystem::path path = dir / name;
-      GeneralizedSuccessModel model = loadModel(path);
+      auto [model, where] = modelFor(grasp, arm, name);
       if (model.grasp != grasp)
-        throw ModelError(path.string(), "grasp",
-                         "is '" + model.grasp + "' but " + file.string() + " lists this file for grasp '" + grasp + "'");
+        throw ModelError(where, "grasp", "is '" + model.grasp + "' but " + listing + " lists it for grasp '" + grasp + "'");
       if (model.arm != arm)
-        throw ModelError(path.string(), "arm",
-                         "is '" + std::string(toString(model.arm)) + "' but " + file.string() +
-                             " lists this file for arm '" + std::string(toString(arm)) + "' of grasp '" + grasp + "'");
+        throw ModelError(where, "arm",
+                         "is '" + std::string(toString(model.arm)) + "' but " + listing + " lists it for arm '" +
+                             std::string(toString(arm)) + "' of grasp '" + grasp + "'");
       catalog.models[grasp].emplace(arm, std::move(model));
     }
   }
   return catalog;
+}
+
+ModelCatalog loadCatalog(const std::filesystem::path& dir) {
+  const std::filesystem::path file = dir / "catalog.yaml";
+  return buildCatalog(readFile(file), file.string(), [&](const std::string&, Arm, const std::string& name) {
+    const std::filesystem::path path = dir / name;
+    return std::pair<GeneralizedSuccessModel, std::string>(loadModel(path), path.string());
+  });
 }
 
 }  // namespace arplace::io

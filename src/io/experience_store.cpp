@@ -798,6 +798,16 @@ bool isExperienceCsvPath(const std::filesystem::path& path) {
   return endsWith(".csv") || endsWith(".csv.gz");
 }
 
+std::vector<Experience> readExperience(const std::filesystem::path& path, const std::string& grasp,
+                                       std::optional<Arm> arm, std::string_view field) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InvalidInput(path.string(), field, "no such file (an SQLite experience store, a .csv or a .csv.gz file)");
+  if (isExperienceCsvPath(path)) return readExperienceCsv(path);
+  const ExperienceStore store(path, StoreAccess::Read);
+  return store.read(grasp, arm);
+}
+
 std::string formatExperienceCsv(const std::vector<Experience>& rows) {
   std::string out;
   for (std::size_t i = 0; i < kColumns; ++i) {

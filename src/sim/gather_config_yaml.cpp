@@ -5,10 +5,14 @@
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/strict_yaml.hpp"
+#include "arplace/sim/capability_map.hpp"
+#include "arplace/sim/capability_map_file.hpp"
+#include "arplace/sim/table_prefilter.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <utility>
 
@@ -245,6 +249,51 @@ GatherConfig parseGatherConfig(std::string_view yaml, std::string_view source, c
 
 GatherConfig loadGatherConfig(const std::filesystem::path& path) {
   return parseGatherConfig(readFile(path), path.string(), path.parent_path());
+}
+
+std::vector<std::unique_ptr<Prefilter>> makePrefilters(const GatherConfig& config, const RobotDescription& robot,
+                                                     const std::filesystem::path& configPath) {
+  const std::string source = configPath.string();
+  if (robot.arm(config.plan.arm) == nullptr)
+    throw InvalidInput(config.robot.string(), "arms", "the robot has no " + std::string(toString(config.plan.arm)) + " arm");
+  std::vector<std::unique_ptr<Prefilter>> owned;
+  for (std::size_t i = 0; i < config.prefilters.size(); ++i) {
+    const io::PrefilterSpec& spec = config.prefilters[i];
+    if (spec.name == "table_distance") {
+      owned.push_back(std::make_unique<TableDistancePrefilter>(spec.radius.value_or(robot.baseRadius), spec.margin));
+    } else {
+      // capability_map: one map per arm, checked against the robot file's arm.
+      std::vector<CapabilityMap> maps;
+      for (const std::filesystem::path& file : spec.maps) {
+        CapabilityMap map = io::loadCapabilityMap(file);
+        const ArmDescription* arm = robot.arm(map.header().side);
+        if (arm == nullptr)
+          throw ModelError(file.string(), "arm", "the robot " + config.robot.string() + " has no " +
+                                                     std::string(toString(map.header().side)) + " arm");
+        requireCompatible(map, robot, *arm, file.string());
+        for (const CapabilityMap& other : maps)
+          if (other.header().side == map.header().side)
+            throw InvalidInput(source, "prefilters[" + std::to_string(i) + "].capability_map.files",
+                               "two maps for the " + std::string(toString(map.header().side)) + " arm");
+        maps.push_back(std::move(map));
+      }
+      // The prefilter labels only requests of an arm it has a map for: without the plan's arm it
+      // would silently label nothing.
+      const bool forPlanArm = std::any_of(maps.begin(), maps.end(), [&](const CapabilityMap& m) {
+        return m.header().side == config.plan.arm;
+      });
+      if (!forPlanArm)
+        throw InvalidInput(source, "prefilters[" + std::to_string(i) + "].capability_map",
+                           "no map for the " + std::string(toString(config.plan.arm)) +
+                               " arm, the arm this config gathers (the map files are for the " +
+                               std::string(toString(maps.front().header().side)) + " arm)");
+      const double tableHeight = config.mujoco.tableHeight;
+      owned.push_back(std::make_unique<CapabilityMapPrefilter>(
+          std::move(maps), [tableHeight](const EpisodeRequest& r) { return requestGraspPose(r, tableHeight); },
+          spec.neighbourDirections));
+    }
+  }
+  return owned;
 }
 
 }  // namespace arplace::io

@@ -109,6 +109,12 @@ std::vector<Experience> readExperienceCsv(const std::filesystem::path& path, con
 /// True for a path that names CSV rather than an SQLite store: it ends in ".csv" or ".csv.gz"
 /// (any letter case).
 bool isExperienceCsvPath(const std::filesystem::path& path);
+/// The experience of `path`, whichever form it has: CSV (isExperienceCsvPath, all rows) or an
+/// SQLite store (its rows of `grasp` and `arm`; "" and nullopt: all), read-only.
+/// @throws arplace::InvalidInput naming the path (field `field`) when it is not a regular file, and
+///         as readExperienceCsv and ExperienceStore
+std::vector<Experience> readExperience(const std::filesystem::path& path, const std::string& grasp,
+                                       std::optional<Arm> arm, std::string_view field = "store");
 /// The same as readExperienceCsv for text in memory; `source` names it in messages.
 std::vector<Experience> parseExperienceCsv(std::string_view text, std::string_view source,
                                            const CsvLimits& limits = {});

@@ -10,6 +10,7 @@
 #include "arplace/sim/runner_config.hpp"
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -45,5 +46,16 @@ std::optional<std::string> defaultObjectForGrasp(std::string_view grasp);
 GatherConfig parseGatherConfig(std::string_view yaml, std::string_view source, const std::filesystem::path& baseDir);
 /// Reads and parses a file (paths relative to its directory).
 GatherConfig loadGatherConfig(const std::filesystem::path& path);
+
+/// The configuration's prefilters, in its order, once the robot is checked to have the arm the
+/// config gathers (InvalidInput naming the robot file, field "arms"): table_distance with the robot's base radius unless
+/// the config gives one; capability_map with its map files, each checked against the robot
+/// (requireCompatible), at most one per arm and one for the plan's arm. `configPath` names the
+/// config in errors (`arplace gather` and the Python module's gather).
+/// @throws ModelError for a map file of an arm the robot lacks or an incompatible map,
+///         InvalidInput (field prefilters[i].capability_map...) for two maps of one arm or none for
+///         the plan's arm, and as loadCapabilityMap
+std::vector<std::unique_ptr<Prefilter>> makePrefilters(const GatherConfig& config, const RobotDescription& robot,
+                                                     const std::filesystem::path& configPath);
 
 }  // namespace arplace::io
