@@ -1,5 +1,6 @@
 // The Python module `arplace` (docs/python.md): scenes, catalogs, one-shot queries with numpy views
-// of the engine's grids, and sessions. An adapter over the core and io: it computes nothing itself.
+// of the engine's grids, sessions, travel time, learning and gathering. An adapter over the core,
+// io, sim and learn: it computes nothing itself.
 //
 // Conventions of the bindings:
 //  - every computation runs with the GIL released (several Python threads may query at once; a
@@ -11,12 +12,22 @@
 //    with the command line's messages.
 
 #include "arplace/base/error.hpp"
+#include "arplace/io/atomic_file.hpp"
 #include "arplace/io/catalog_yaml.hpp"
+#include "arplace/io/experience_store.hpp"
+#include "arplace/io/gsm_json.hpp"
 #include "arplace/io/result_json.hpp"
+#include "arplace/io/robot_yaml.hpp"
 #include "arplace/io/scene_yaml.hpp"
 #include "arplace/io/strict_yaml.hpp"
+#include "arplace/learn/learner.hpp"
 #include "arplace/pipeline/report.hpp"
 #include "arplace/pipeline/session.hpp"
+#include "arplace/sim/gather.hpp"
+#include "arplace/sim/gather_config.hpp"
+#include "arplace/sim/runner_config.hpp"
+#include "arplace/utility/passability.hpp"
+#include "arplace/utility/travel_time.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -25,6 +36,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <thread>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -53,6 +65,12 @@ struct PyScene {
 struct PyCatalog {
   ModelCatalog catalog;
   fs::path directory;
+};
+
+/// A Generalized Success Model (docs/design.md §3) and where it came from.
+struct PyModel {
+  GeneralizedSuccessModel model;
+  std::string source;
 };
 
 // A Python value as YAML for the scene parser: strings always double-quoted (so a quoted number
@@ -98,6 +116,47 @@ PyScene sceneFromDict(const py::dict& d, const std::optional<std::string>& path)
   std::string text = out.c_str();
   py::gil_scoped_release release;
   return PyScene{io::parseSceneAt(text, at), at};
+}
+
+// Catalog.from_dict: the catalog's fields as YAML for the same parser (buildCatalog), with the
+// Model objects among `grasps` replaced by entries that name them; an entry that is a string is a
+// model file relative to `path`'s directory.
+PyCatalog catalogFromDict(const py::dict& d, const std::optional<std::string>& path) {
+  const fs::path at = path ? fs::path(*path) : fs::current_path() / "catalog.yaml";
+  py::dict copy(d);
+  std::map<std::string, GeneralizedSuccessModel> held;  // entry -> model
+  if (copy.contains("grasps") && py::isinstance<py::dict>(copy["grasps"])) {
+    py::dict grasps;
+    for (const auto& [g, arms] : copy["grasps"].cast<py::dict>()) {
+      if (!py::isinstance<py::dict>(arms)) {
+        grasps[g] = arms;
+        continue;
+      }
+      py::dict entries;
+      for (const auto& [a, m] : arms.cast<py::dict>()) {
+        if (py::isinstance<PyModel>(m)) {
+          const std::string entry = "<model " + py::str(g).cast<std::string>() + "/" + py::str(a).cast<std::string>() + ">";
+          held.emplace(entry, m.cast<const PyModel&>().model);
+          entries[a] = py::str(entry);
+        } else {
+          entries[a] = m;
+        }
+      }
+      grasps[g] = entries;
+    }
+    copy["grasps"] = grasps;
+  }
+  YAML::Emitter out;
+  emitYaml(out, copy, "", 0);
+  const std::string text = out.c_str();
+  py::gil_scoped_release release;
+  ModelCatalog c = io::buildCatalog(text, at.string(), [&](const std::string&, Arm, const std::string& entry) {
+    const auto it = held.find(entry);
+    if (it != held.end()) return std::pair<GeneralizedSuccessModel, std::string>(it->second, entry);
+    const fs::path file = at.parent_path() / entry;
+    return std::pair<GeneralizedSuccessModel, std::string>(io::loadModel(file), file.string());
+  });
+  return PyCatalog{std::move(c), at.parent_path()};
 }
 
 std::vector<std::string> objectNames(const Scene& scene) {
@@ -200,6 +259,157 @@ std::unique_ptr<PyQueryResult> query(const PyScene& s, const std::optional<std::
   std::optional<ModelCatalog> loaded;
   out->answer = answerQuery(s.scene, catalogFor(s, catalog, loaded), names, sceneGridGeometry(s.scene), options);
   return out;
+}
+
+// ---- travel time ----------------------------------------------------------------------------
+
+/// The robot's travel-time field over a scene's grid (dissertation 6.2.3; `arplace traveltime`).
+struct PyTravelTime {
+  TravelTimeField field;
+};
+
+py::dict costDict(const TravelCost& c) {
+  py::dict d;
+  d["reachable"] = c.reachable();
+  d["seconds"] = c.reachable() ? py::object(py::float_(c.seconds)) : py::none();
+  d["metres"] = c.reachable() ? py::object(py::float_(c.metres)) : py::none();
+  d["radians"] = c.reachable() ? py::object(py::float_(c.radians)) : py::none();
+  return d;
+}
+
+std::unique_ptr<PyTravelTime> travelTime(const PyScene& s, const PyCatalog* catalog, double speed, double turnSpeed) {
+  MotionModel model;
+  model.forwardSpeed = model.backwardSpeed = speed;
+  model.turnLeftSpeed = model.turnRightSpeed = turnSpeed;
+  auto out = std::make_unique<PyTravelTime>();
+  py::gil_scoped_release release;
+  validateMotionModel(model, kSource);
+  // Only the robot's radius is needed: without a catalog its catalog.yaml is read, not its models.
+  double radius = 0.0;
+  if (catalog != nullptr) {
+    radius = catalog->catalog.robotRadius;
+  } else {
+    const fs::path file = io::modelsDirectory(s.scene, s.path) / "catalog.yaml";
+    radius = io::parseCatalog(io::readFile(file), file.string(), nullptr).robotRadius;
+  }
+  const GridGeometry world = sceneGridGeometry(s.scene);
+  if (!world.cellOf(s.scene.robot.pose.translation()))
+    throw InvalidInput(s.path.string(), "robot.pose", "outside the scene's grid");
+  TravelTimePlanner planner;
+  planner.compute(blockedCells(s.scene, world, radius), s.scene.robot.pose, model, out->field);
+  return out;
+}
+
+// ---- learning -------------------------------------------------------------------------------
+
+/// What learn() returns: the model and how well it explains its experience (3.3-3.5).
+struct PyLearnResult {
+  PyModel model;
+  LearnEvaluation evaluation;
+  std::vector<StepTiming> timings;
+  int poses = 0, boundaries = 0, rows = 0;
+  bool evaluated = false;
+};
+
+std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string& grasp, const std::string& arm,
+                                     const std::string& robot, double energy, std::uint64_t seed, int jobs, bool evaluate,
+                                     std::optional<bool> orientationFree) {
+  const std::optional<Arm> a = armFromString(arm);
+  if (!a) throw InvalidInput(kSource, "arm", "expected 'right' or 'left', got '" + arm + "'");
+  if (grasp.empty()) throw InvalidInput(kSource, "grasp", "must not be empty");
+  if (!(energy > 0.0 && energy <= 1.0)) throw InvalidInput(kSource, "energy", "must be in (0, 1], got " + io::yaml::formatNumber(energy));
+  if (jobs < 0 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [0, 1024] (0: every core)");
+  LearnOptions options;
+  options.grasp = grasp;
+  options.arm = *a;
+  options.robot = robot;
+  options.orientationFree = orientationFree.value_or(grasp == "top");  // the command line's default
+  options.energy = energy;
+  options.seed = seed;
+  options.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.evaluate = evaluate;
+  options.source = store;
+  auto out = std::make_unique<PyLearnResult>();
+  py::gil_scoped_release release;
+  const std::vector<Experience> rows = io::readExperience(store, grasp, *a);
+  LearnResult r = learnModel(rows, options);
+  out->model = PyModel{std::move(r.model), store};
+  out->evaluation = r.evaluation;
+  out->timings = r.timings;
+  out->poses = static_cast<int>(r.poses.size());
+  for (const PoseResult& p : r.poses) out->boundaries += p.boundary.found ? 1 : 0;
+  out->rows = r.rows;
+  out->evaluated = evaluate;
+  return out;
+}
+
+// ---- gathering ------------------------------------------------------------------------------
+
+py::dict countsDict(const std::map<std::string, long>& counts) {
+  py::dict d;
+  for (const auto& [k, v] : counts) d[py::str(k)] = v;
+  return d;
+}
+
+// `arplace gather` from Python. The progress callback (and, without one, a check for signals) runs
+// on the calling thread between episodes with the GIL held; an exception it raises, or Ctrl-C,
+// stops the gathering after committing the rows finished so far (the next gather resumes there).
+py::dict gatherPy(const std::string& configPath, const std::string& storePath, int jobs, long limit,
+                  std::optional<std::pair<int, int>> shard, const py::object& progress, double interval) {
+  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
+  if (limit < 0 || limit > 1'000'000'000L) throw InvalidInput(kSource, "limit", "must be in [0, 1e9]");
+  if (!(interval >= 0.0 && interval <= 3600.0)) throw InvalidInput(kSource, "progress_interval", "must be in [0, 3600] s");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InvalidInput(kSource, "progress", "must be callable or None");
+  GatherOptions options;
+  options.jobs = jobs;
+  options.limit = limit;
+  if (shard) {
+    if (!(shard->second >= 1 && shard->first >= 0 && shard->first < shard->second))
+      throw InvalidInput(kSource, "shard", "expected (index, count) with 0 <= index < count");
+    options.shard = GatherShard{shard->first, shard->second};
+  }
+  options.progressIntervalS = progress.is_none() ? std::min(interval, 0.2) : interval;
+  options.progress = [&progress](const GatherProgress& p) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (progress.is_none()) return;
+    py::dict d;
+    d["done"] = p.done;
+    d["total"] = p.total;
+    d["elapsed_s"] = p.elapsedS;
+    d["rate_per_s"] = p.ratePerS;
+    d["eta_s"] = p.etaS >= 0.0 ? py::object(py::float_(p.etaS)) : py::none();
+    progress(d);
+  };
+  GatherSummary summary;
+  long rows = 0;
+  {
+    py::gil_scoped_release release;
+    const io::GatherConfig config = io::loadGatherConfig(configPath);
+    const RobotDescription robot = io::loadRobot(config.robot);
+    const std::vector<std::unique_ptr<Prefilter>> owned = io::makePrefilters(config, robot, configPath);
+    std::vector<const Prefilter*> prefilters;
+    for (const auto& f : owned) prefilters.push_back(f.get());
+    const EpisodeRunnerFactory factory = makeRunnerFactory(config, robot);
+    io::ExperienceStore store(storePath);
+    summary = gather(config.plan, factory, prefilters, store, options);
+    rows = store.count();
+  }
+  py::dict d;
+  d["requests"] = summary.requests;
+  d["already_stored"] = summary.alreadyStored;
+  d["executed"] = summary.executed;
+  d["labelled"] = summary.labelled;
+  d["committed"] = summary.committed;
+  d["outcomes"] = countsDict(summary.outcomes);
+  d["reasons"] = countsDict(summary.reasons);
+  d["saved_by_prefilter"] = countsDict(summary.savedByPrefilter);
+  d["rings"] = summary.rings;
+  d["complete"] = summary.complete;
+  d["wall_s"] = summary.wallS;
+  d["store_rows"] = rows;
+  return d;
 }
 
 // ---- sessions --------------------------------------------------------------------------------
@@ -460,7 +670,79 @@ PYBIND11_MODULE(_arplace, m) {
       },
       py::arg("path"), "Reads a *.scene.yaml file and the map it names. Raises InvalidInput naming file and field.");
 
+  py::class_<PyModel>(m, "Model", "A Generalized Success Model (docs/design.md §3): p(success) of a grasp and arm "
+                                   "as a function of the robot's pose relative to the table edge and the object.")
+      .def_property_readonly("grasp", [](const PyModel& x) { return x.model.grasp; })
+      .def_property_readonly("arm", [](const PyModel& x) { return std::string(toString(x.model.arm)); })
+      .def_property_readonly("features", [](const PyModel& x) { return x.model.features; },
+                             "the task parameters it depends on: ['dx_obj', 'dpsi_obj'] or ['dx_obj']")
+      .def_property_readonly("modes", [](const PyModel& x) { return x.model.modeCount(); })
+      .def("to_dict", [](const PyModel& x) { return fromJson(io::modelToJson(x.model)); },
+           "the model file's JSON as Python objects")
+      .def(
+          "save",
+          [](const PyModel& x, const std::string& path) {
+            py::gil_scoped_release release;
+            io::saveModel(x.model, path);
+          },
+          py::arg("path"), "writes the model file (*.gsm.json) atomically")
+      .def("__repr__", [](const PyModel& x) {
+        return "<arplace.Model " + x.model.grasp + "/" + std::string(toString(x.model.arm)) + ", " +
+               std::to_string(x.model.modeCount()) + " modes>";
+      });
+  m.def(
+      "load_model",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return PyModel{io::loadModel(path), path};
+      },
+      py::arg("path"), "Reads a model file (*.gsm.json). Raises ModelError naming the file and field.");
+
+  py::class_<PyLearnResult>(m, "LearnResult", "The learned model and its evaluation (`arplace learn --json`).")
+      .def_property_readonly("model", [](const PyLearnResult& r) { return r.model; })
+      .def_property_readonly("poses", [](const PyLearnResult& r) { return r.poses; }, "object poses in the experience")
+      .def_property_readonly("boundaries", [](const PyLearnResult& r) { return r.boundaries; },
+                             "poses with a classification boundary")
+      .def_property_readonly("rows", [](const PyLearnResult& r) { return r.rows; }, "experiences of the grasp and arm")
+      .def_property_readonly("evaluation", [](const PyLearnResult& r) {
+        py::dict d;
+        const LearnEvaluation& e = r.evaluation;
+        d["training_accuracy"] = e.trainingAccuracy;
+        d["training_accuracy_executed"] = e.executedTrainingAccuracy;
+        if (r.evaluated) {
+          d["holdout_accuracy"] = e.holdoutAccuracy;
+          d["holdout_accuracy_executed"] = e.executedHoldoutAccuracy;
+          py::dict lpo;
+          lpo["poses"] = e.leaveOutPoses;
+          lpo["mean_landmark_error_m"] = e.leaveOutMeanError;
+          lpo["mean_iou"] = e.leaveOutMeanIou;
+          d["leave_pose_out"] = lpo;
+        }
+        return d;
+      }, "accuracies (the keys of `arplace learn --json`); hold-out and leave-pose-out with evaluate=True")
+      .def_property_readonly("timings", [](const PyLearnResult& r) {
+        py::dict d;
+        for (const StepTiming& t : r.timings) d[py::str(t.step)] = t.seconds;
+        return d;
+      }, "[s] per step (3.3-3.5)");
+  m.def("learn", &learn, py::arg("store"), py::arg("grasp"), py::arg("arm") = "right", py::kw_only(),
+        py::arg("robot") = "b21r", py::arg("energy") = 0.95, py::arg("seed") = 1, py::arg("jobs") = 1,
+        py::arg("evaluate") = true, py::arg("orientation_free") = py::none(),
+        "Learns a Generalized Success Model from an experience store (SQLite, .csv or .csv.gz): `arplace learn`. "
+        "orientation_free: features {dx_obj} only (default: for the top grasp). Releases the GIL.");
+
+  m.def("gather", &gatherPy, py::arg("config"), py::arg("store"), py::kw_only(), py::arg("jobs") = 1,
+        py::arg("limit") = 0, py::arg("shard") = py::none(), py::arg("progress") = py::none(),
+        py::arg("progress_interval") = 0.5,
+        "Runs a gathering configuration (configs/gather_*.yaml) into an SQLite experience store: `arplace gather`. "
+        "progress(dict(done, total, elapsed_s, rate_per_s, eta_s)) is called at most every progress_interval "
+        "seconds; Ctrl-C or an exception from progress stops it after committing the rows finished (a second "
+        "call resumes). Returns the summary (the keys of `arplace gather --json`). Releases the GIL.");
+
   py::class_<PyCatalog>(m, "Catalog", "The models a scene's objects are grasped with (models/catalog.yaml).")
+      .def_static("from_dict", &catalogFromDict, py::arg("catalog"), py::arg("path") = py::none(),
+                  "A catalog from the fields of catalog.yaml (robot_radius, types, grasps), checked by the same code; "
+                  "a grasp's arm may name a model file (relative to `path`'s directory) or be a Model.")
       .def_property_readonly("directory", [](const PyCatalog& c) { return c.directory.string(); })
       .def_property_readonly("robot_radius", [](const PyCatalog& c) { return c.catalog.robotRadius; }, "[m]")
       .def_property_readonly("types", [](const PyCatalog& c) { return c.catalog.typeGrasps; },
@@ -527,6 +809,44 @@ PYBIND11_MODULE(_arplace, m) {
         py::arg("plans") = false, py::arg("complete_travel") = false, py::arg("repeller_radius") = 0.25,
         "The ARPlace of one object (object=NAME) or the two-object place (objects=[A, B]): `arplace query`. "
         "The catalog defaults to the scene's models directory. Releases the GIL.");
+
+  py::class_<PyTravelTime>(m, "TravelTime",
+                           "The robot's travel time from its mean pose to every cell and heading (8 headings, "
+                           "the 5 cm lattice of 6.2.3): Dijkstra over the passability mask of the scene.")
+      .def(
+          "seconds",
+          [](const PyTravelTime& t, std::optional<double> yaw) {
+            const Grid g = yaw ? t.field.timeGrid(*yaw) : [&] {
+              Grid any(t.field.geometry(), 0.0f);
+              for (int iy = 0; iy < any.height(); ++iy)
+                for (int ix = 0; ix < any.width(); ++ix) any.at(ix, iy) = static_cast<float>(t.field.costAnyYaw(ix, iy).seconds);
+              return any;
+            }();
+            return toArray(cellsOf(g));
+          },
+          py::arg("yaw") = py::none(),
+          "time [s] to each cell ending with world yaw `yaw` [rad] (None: any final yaw), +inf where unreachable; "
+          "float32 (height, width)")
+      .def(
+          "cost_to",
+          [](const PyTravelTime& t, double x, double y, std::optional<double> yaw) {
+            const std::optional<Index2> cell =
+                std::isfinite(x) && std::isfinite(y) ? t.field.geometry().cellOf(Vector2(x, y)) : std::nullopt;
+            if (!cell)
+              throw InvalidInput(kSource, "cost_to", "(" + io::yaml::formatNumber(x) + ", " + io::yaml::formatNumber(y) +
+                                                         ") is outside the grid");
+            if (yaw && !std::isfinite(*yaw)) throw InvalidInput(kSource, "cost_to", "yaw must be finite or None");
+            return costDict(yaw ? t.field.costTo(Vector2(x, y), *yaw) : t.field.costAnyYaw(cell->x(), cell->y()));
+          },
+          py::arg("x"), py::arg("y"), py::arg("yaw") = py::none(),
+          "the drive to world (x, y) [m] ending with yaw [rad] (None: any): reachable, seconds, metres, radians")
+      .def_property_readonly("geometry", [](const PyTravelTime& t) { return geometryDict(t.field.geometry()); });
+
+  m.def("travel_time", &travelTime, py::arg("scene"), py::arg("catalog") = nullptr, py::kw_only(),
+        py::arg("speed") = MotionModel{}.forwardSpeed, py::arg("turn_speed") = MotionModel{}.turnLeftSpeed,
+        "The travel time from the scene's robot pose over the scene's grid (`arplace traveltime`): speed forward "
+        "and backward [m/s], turn_speed [rad/s]; the robot radius of the catalog (default: the scene's "
+        "models/catalog.yaml). Releases the GIL.");
 
   py::class_<PySession>(m, "Session",
                         "A belief updated incrementally (least commitment, ch. 7): only what an update touches is "

@@ -1,7 +1,7 @@
 # Type stubs of the arplace module (docs/python.md). Units: metres, radians, seconds; poses are
 # (x, y, yaw) in the scene's world frame W; grids are (height, width) float32, row 0 at the grid
 # origin (docs/design.md §2).
-from typing import Any, Optional, Sequence
+from typing import Any, Callable, Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -28,7 +28,61 @@ class Scene:
 
 def load_scene(path: str) -> Scene: ...
 
+class Model:
+    @property
+    def grasp(self) -> str: ...
+    @property
+    def arm(self) -> str: ...
+    @property
+    def features(self) -> list[str]: ...
+    @property
+    def modes(self) -> int: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def save(self, path: str) -> None: ...
+
+def load_model(path: str) -> Model: ...
+
+class LearnResult:
+    @property
+    def model(self) -> Model: ...
+    @property
+    def poses(self) -> int: ...
+    @property
+    def boundaries(self) -> int: ...
+    @property
+    def rows(self) -> int: ...
+    @property
+    def evaluation(self) -> dict[str, Any]: ...
+    @property
+    def timings(self) -> dict[str, float]: ...
+
+def learn(
+    store: str,
+    grasp: str,
+    arm: str = "right",
+    *,
+    robot: str = "b21r",
+    energy: float = 0.95,
+    seed: int = 1,
+    jobs: int = 1,
+    evaluate: bool = True,
+    orientation_free: Optional[bool] = None,
+) -> LearnResult: ...
+
+def gather(
+    config: str,
+    store: str,
+    *,
+    jobs: int = 1,
+    limit: int = 0,
+    shard: Optional[tuple[int, int]] = None,
+    progress: Optional[Callable[[dict[str, Any]], None]] = None,
+    progress_interval: float = 0.5,
+) -> dict[str, Any]: ...
+
 class Catalog:
+    @staticmethod
+    def from_dict(catalog: dict[str, Any], path: Optional[str] = None) -> Catalog: ...
     @property
     def directory(self) -> str: ...
     @property
@@ -84,6 +138,16 @@ def query(
     complete_travel: bool = False,
     repeller_radius: float = 0.25,
 ) -> QueryResult: ...
+
+class TravelTime:
+    def seconds(self, yaw: Optional[float] = None) -> Grid: ...
+    def cost_to(self, x: float, y: float, yaw: Optional[float] = None) -> dict[str, Any]: ...
+    @property
+    def geometry(self) -> dict[str, Any]: ...
+
+def travel_time(
+    scene: Scene, catalog: Optional[Catalog] = None, *, speed: float = 0.1, turn_speed: float = 0.10471975511965977
+) -> TravelTime: ...
 
 class Session:
     def __init__(
