@@ -22,6 +22,7 @@
 #include "arplace/io/strict_yaml.hpp"
 #include "arplace/learn/learner.hpp"
 #include "arplace/pipeline/report.hpp"
+#include "arplace/place/obstacles.hpp"
 #include "arplace/pipeline/session.hpp"
 #include "arplace/sim/gather.hpp"
 #include "arplace/sim/gather_config.hpp"
@@ -649,6 +650,23 @@ PYBIND11_MODULE(_arplace, m) {
                   "against its directory (default: ./scene.yaml).")
       .def_property_readonly("objects", [](const PyScene& s) { return objectNames(s.scene); },
                              "the object names, in scene order")
+      .def_property_readonly("robot_pose", [](const PyScene& s) {
+        const Pose2& p = s.scene.robot.pose;
+        return py::make_tuple(p.x, p.y, p.yaw);
+      }, "the robot's mean pose (x, y, yaw) [m, rad] in W")
+      .def_property_readonly("shapes", [](const PyScene& s) {
+        py::list out;
+        for (const ObstacleShape& shape : sceneObstacleShapes(s.scene)) {
+          py::list outline;
+          for (const Vector2& v : shape.outline) outline.append(py::make_tuple(v.x(), v.y()));
+          py::dict d;
+          d["name"] = shape.name;
+          d["outline"] = outline;
+          out.append(d);
+        }
+        return out;
+      }, "every table, then every obstacle: name ('tables[0] kitchen_table') and outline, counter-clockwise "
+         "(x, y) [m] in W at the mean pose")
       .def_property_readonly("path", [](const PyScene& s) { return s.path.string(); },
                              "the file the scene was read from (or stands for)")
       .def_property_readonly("grid", [](const PyScene& s) { return geometryDict(sceneGridGeometry(s.scene)); },

@@ -9,6 +9,7 @@ import pytest
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
 EXPECTED = {
+    "draw_arplace.py": "wrote arplace.png",
     "query_place.py": "cup1: stand at x=",
     "session_updates.py": "a stool appeared",
 }
@@ -24,3 +25,5 @@ def test_example_runs(name, tmp_path):
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     assert EXPECTED[name] in done.stdout
+    if name == "draw_arplace.py":
+        assert (tmp_path / "arplace.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
