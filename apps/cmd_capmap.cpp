@@ -73,23 +73,7 @@ void writeJson(const nlohmann::json& j, const std::string& path) {
   if (!path.empty()) io::writeFileAtomically(path, j.dump(2) + "\n");
 }
 
-nlohmann::json headerJson(const CapabilityMap& map) {
-  const CapabilityMapHeader& h = map.header();
-  return {{"robot", h.robot},
-          {"arm", h.arm},
-          {"kinematics_hash", h.kinematicsHash},
-          {"voxel_size", h.voxelSize},
-          {"origin", {h.origin.x(), h.origin.y(), h.origin.z()}},
-          {"dims", {h.dims[0], h.dims[1], h.dims[2]}},
-          {"directions", h.directions},
-          {"rolls", h.rolls},
-          {"roll_free", h.rollFree},
-          {"seed", h.seed},
-          {"restarts", h.restarts},
-          {"max_iterations", h.maxIterations},
-          {"samples", h.sampleCount()},
-          {"reachable_fraction", map.reachableFraction()}};
-}
+nlohmann::json headerJson(const CapabilityMap& map) { return nlohmann::json::parse(io::capabilityMapHeaderJson(map)); }
 
 int runBuild(const CapmapArgs& args) {
   if (args.robot.empty()) throw InvalidInput("", "--robot", "required");
@@ -157,31 +141,20 @@ int runQuery(const CapmapArgs& args) {
   const Eigen::Vector3d approach = parseTriple(args.approach, "--approach", "AX,AY,AZ");
   if (approach.norm() < 1e-9) throw InvalidInput("", "--approach", "must not be the zero vector");
   if (!std::isfinite(args.roll)) throw InvalidInput("", "--roll", "not a finite number");
-  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
-  grasp.translation() = position;
-  grasp.linear() = toolOrientation(approach, args.roll);
   BasePose2 base;
   if (!args.base.empty()) {
     const Eigen::Vector3d b = parseTriple(args.base, "--base", "DX,DY,YAW (m, m, rad)");
     base = {b.x(), b.y(), b.z()};
   }
-  const Eigen::Isometry3d inBase = graspInBase(grasp, base);
-  const CapabilityLookup l = lookupCapability(map, inBase);
-  const bool conservative = reachableConservative(map, inBase);
-  const ReachabilityScore score = reachabilityScores(map, grasp, {base}).front();
+  const CapabilityAnswer a = queryCapability(map, position, approach, args.roll, base);
+  const CapabilityLookup& l = a.nearest;
   if (!checkOutputOptions({{"--json", args.json}}))
     std::printf("tool in base frame (%.3f, %.3f, %.3f): %s (nearest sample: %s, %.3f m from the voxel centre, %.3f rad from "
               "the direction); score %.2f, reachability index %.2f\n",
-              inBase.translation().x(), inBase.translation().y(), inBase.translation().z(),
-              conservative ? "reachable" : "unreachable", !l.inside ? "outside the map" : (l.reachable ? "reachable" : "unreachable"),
-              l.positionError, l.directionError, score.score, score.index);
-  writeJson({{"tool_in_base", {inBase.translation().x(), inBase.translation().y(), inBase.translation().z()}},
-             {"reachable", conservative},
-             {"nearest", {{"inside", l.inside}, {"reachable", l.reachable}, {"voxel", l.voxel}, {"direction", l.direction},
-                          {"roll", l.roll}, {"position_error", l.positionError}, {"direction_error", l.directionError}}},
-             {"score", score.score},
-             {"index", score.index}},
-            args.json);
+              a.toolInBase.x(), a.toolInBase.y(), a.toolInBase.z(), a.reachable ? "reachable" : "unreachable",
+              !l.inside ? "outside the map" : (l.reachable ? "reachable" : "unreachable"), l.positionError,
+              l.directionError, a.score.score, a.score.index);
+  writeJson(nlohmann::json::parse(io::capabilityAnswerJson(a)), args.json);
   return 0;
 }
 

@@ -676,4 +676,24 @@ std::optional<EpisodeResult> CapabilityMapPrefilter::label(const EpisodeRequest&
   return result;
 }
 
+CapabilityAnswer queryCapability(const CapabilityMap& map, const Eigen::Vector3d& position,
+                                 const Eigen::Vector3d& approach, double roll, const BasePose2& base) {
+  if (!position.allFinite()) throw InvalidInput("", "position", "not finite");
+  if (!approach.allFinite()) throw InvalidInput("", "approach", "not finite");
+  if (approach.norm() < 1e-9) throw InvalidInput("", "approach", "must not be the zero vector");
+  if (!std::isfinite(roll)) throw InvalidInput("", "roll", "not a finite number");
+  if (!std::isfinite(base.x) || !std::isfinite(base.y) || !std::isfinite(base.yaw))
+    throw InvalidInput("", "base", "not finite");
+  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+  grasp.translation() = position;
+  grasp.linear() = toolOrientation(approach, roll);
+  const Eigen::Isometry3d inBase = graspInBase(grasp, base);
+  CapabilityAnswer a;
+  a.toolInBase = inBase.translation();
+  a.nearest = lookupCapability(map, inBase);
+  a.reachable = reachableConservative(map, inBase);
+  a.score = reachabilityScores(map, grasp, {base}).front();
+  return a;
+}
+
 }  // namespace arplace

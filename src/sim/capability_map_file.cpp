@@ -233,4 +233,36 @@ CapabilityMap loadCapabilityMap(const std::filesystem::path& path) {
   return parseCapabilityMap(readFile(path), path.string());
 }
 
+std::string capabilityMapHeaderJson(const CapabilityMap& map) {
+  const CapabilityMapHeader& h = map.header();
+  const nlohmann::json j = {{"robot", h.robot},
+                            {"arm", h.arm},
+                            {"kinematics_hash", h.kinematicsHash},
+                            {"voxel_size", h.voxelSize},
+                            {"origin", {h.origin.x(), h.origin.y(), h.origin.z()}},
+                            {"dims", {h.dims[0], h.dims[1], h.dims[2]}},
+                            {"directions", h.directions},
+                            {"rolls", h.rolls},
+                            {"roll_free", h.rollFree},
+                            {"seed", h.seed},
+                            {"restarts", h.restarts},
+                            {"max_iterations", h.maxIterations},
+                            {"samples", h.sampleCount()},
+                            {"reachable_fraction", map.reachableFraction()}};
+  return j.dump(2) + "\n";
+}
+
+std::string capabilityAnswerJson(const CapabilityAnswer& a) {
+  const CapabilityLookup& l = a.nearest;
+  const nlohmann::json j = {
+      {"tool_in_base", {a.toolInBase.x(), a.toolInBase.y(), a.toolInBase.z()}},
+      {"reachable", a.reachable},
+      {"nearest",
+       {{"inside", l.inside}, {"reachable", l.reachable}, {"voxel", l.voxel}, {"direction", l.direction},
+        {"roll", l.roll}, {"position_error", l.positionError}, {"direction_error", l.directionError}}},
+      {"score", a.score.score},
+      {"index", a.score.index}};
+  return j.dump(2) + "\n";
+}
+
 }  // namespace arplace::io

@@ -275,6 +275,22 @@ std::vector<ReachabilityScore> reachabilityScores(const CapabilityMap& map, cons
 /// positive score.
 long bestReachability(const std::vector<ReachabilityScore>& scores);
 
+/// Everything the map says about one tool pose (`arplace capmap query`, the Python module).
+struct CapabilityAnswer {
+  Eigen::Vector3d toolInBase = Eigen::Vector3d::Zero();  ///< the tool point in the base frame [m]
+  bool reachable = false;     ///< reachableConservative of the pose in the base frame
+  CapabilityLookup nearest;   ///< lookupCapability of it
+  ReachabilityScore score;    ///< reachabilityScores for the base
+};
+
+/// The tool at `position` with its z axis along `approach` and `roll` about it (toolOrientation),
+/// in the frame of `base` (graspInBase; the default base is the identity: the position is given in
+/// the base frame), looked up in `map`.
+/// @throws InvalidInput (source "", field "approach" / "roll" / "position" / "base") for a zero
+///         approach or a non-finite number
+CapabilityAnswer queryCapability(const CapabilityMap& map, const Eigen::Vector3d& position,
+                                 const Eigen::Vector3d& approach, double roll, const BasePose2& base = {});
+
 // ---------------------------------------------------------------------------------------------
 // The prefilter.
 

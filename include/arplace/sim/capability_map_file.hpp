@@ -35,4 +35,13 @@ void saveCapabilityMap(const CapabilityMap& map, const std::filesystem::path& pa
 /// @throws arplace::InvalidInput when the file cannot be read, arplace::ModelError when it is invalid
 CapabilityMap loadCapabilityMap(const std::filesystem::path& path);
 
+/// The header as JSON (`capmap info --json`, the Python module): {"robot", "arm",
+/// "kinematics_hash", "voxel_size", "origin": [x, y, z], "dims": [nx, ny, nz], "directions",
+/// "rolls", "roll_free", "seed", "restarts", "max_iterations", "samples", "reachable_fraction"}.
+std::string capabilityMapHeaderJson(const CapabilityMap& map);
+/// A query's answer as JSON (`capmap query --json`): {"tool_in_base": [x, y, z], "reachable",
+/// "nearest": {"inside", "reachable", "voxel", "direction", "roll", "position_error",
+/// "direction_error"}, "score", "index"}.
+std::string capabilityAnswerJson(const CapabilityAnswer& answer);
+
 }  // namespace arplace::io
