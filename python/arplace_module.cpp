@@ -24,6 +24,8 @@
 #include "arplace/pipeline/report.hpp"
 #include "arplace/place/obstacles.hpp"
 #include "arplace/pipeline/session.hpp"
+#include "arplace/sim/capability_map.hpp"
+#include "arplace/sim/capability_map_file.hpp"
 #include "arplace/sim/gather.hpp"
 #include "arplace/sim/gather_config.hpp"
 #include "arplace/sim/runner_config.hpp"
@@ -173,6 +175,22 @@ py::dict geometryDict(const GridGeometry& g) {
   d["width"] = g.width;
   d["height"] = g.height;
   return d;
+}
+
+// ---- arguments -------------------------------------------------------------------------------
+
+// A Python value cast to T; a value of another type is InvalidInput naming the field.
+template <class T>
+T castField(py::handle v, const std::string& field, const char* expected) {
+  try {
+    return py::cast<T>(v);
+  } catch (const py::cast_error&) {
+    throw InvalidInput(kSource, field, std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
+  }
+}
+
+std::vector<std::vector<double>> matrixRows(py::handle v, const std::string& field) {
+  return castField<std::vector<std::vector<double>>>(v, field, "a matrix (a list of rows of numbers)");
 }
 
 // ---- grids as numpy --------------------------------------------------------------------------
@@ -413,21 +431,51 @@ py::dict gatherPy(const std::string& configPath, const std::string& storePath, i
   return d;
 }
 
+// ---- capability maps --------------------------------------------------------------------------
+
+/// An arm's capability map (3.2.2, docs/capability-map.md): which tool poses around the base the
+/// arm reaches, per voxel, approach direction and roll.
+struct PyCapabilityMap {
+  CapabilityMap map;
+};
+
+Eigen::Vector3d tripleFrom(py::handle v, const std::string& field) {
+  const auto seq = castField<std::vector<double>>(v, field, "three numbers");
+  if (seq.size() != 3) throw InvalidInput(kSource, field, "expected three numbers, got " + std::to_string(seq.size()));
+  return Eigen::Vector3d(seq[0], seq[1], seq[2]);
+}
+
+std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPath, const std::string& arm, double voxel,
+                                                      int directions, int rolls, int jobs, std::uint64_t seed, int restarts,
+                                                      const py::object& progress) {
+  const std::optional<Arm> side = armFromString(arm);
+  if (!side) throw InvalidInput(kSource, "arm", "expected 'right' or 'left', got '" + arm + "'");
+  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
+  if (restarts < 0 || restarts > 100) throw InvalidInput(kSource, "restarts", "must be in [0, 100]");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InvalidInput(kSource, "progress", "must be callable or None");
+  CapabilityMapOptions options;
+  options.voxelSize = voxel;
+  options.directions = directions;
+  options.rolls = rolls;
+  options.jobs = jobs;
+  options.seed = seed;
+  options.restarts = restarts;
+  // After each (direction, roll) unit, from the worker that finished it, one call at a time: with
+  // the GIL, a check for Ctrl-C; an exception stops the build once the running units are done.
+  options.progress = [&progress](std::size_t done, std::size_t total) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!progress.is_none()) progress(done, total);
+  };
+  py::gil_scoped_release release;
+  const RobotDescription robot = io::loadRobot(robotPath);
+  const ArmDescription* a = robot.arm(*side);
+  if (a == nullptr) throw InvalidInput(robotPath, "arms", "the robot has no " + arm + " arm");
+  return std::make_unique<PyCapabilityMap>(PyCapabilityMap{buildCapabilityMap(*a, robot.name, options)});
+}
+
 // ---- sessions --------------------------------------------------------------------------------
-
-// A Python value cast to T; a value of another type is InvalidInput naming the field.
-template <class T>
-T castField(py::handle v, const std::string& field, const char* expected) {
-  try {
-    return py::cast<T>(v);
-  } catch (const py::cast_error&) {
-    throw InvalidInput(kSource, field, std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
-  }
-}
-
-std::vector<std::vector<double>> matrixRows(py::handle v, const std::string& field) {
-  return castField<std::vector<std::vector<double>>>(v, field, "a matrix (a list of rows of numbers)");
-}
 
 Pose2 poseFrom(py::handle v, const std::string& field) {
   const auto seq = castField<std::vector<double>>(v, field, "(x, y, yaw)");
@@ -756,6 +804,61 @@ PYBIND11_MODULE(_arplace, m) {
         "progress(dict(done, total, elapsed_s, rate_per_s, eta_s)) is called at most every progress_interval "
         "seconds; Ctrl-C or an exception from progress stops it after committing the rows finished (a second "
         "call resumes). Returns the summary (the keys of `arplace gather --json`). Releases the GIL.");
+
+  py::class_<PyCapabilityMap>(m, "CapabilityMap",
+                              "An arm's capability map (3.2.2): reachability per voxel around the base, approach "
+                              "direction and roll (`arplace capmap`).")
+      .def_property_readonly("header", [](const PyCapabilityMap& c) { return fromJson(io::capabilityMapHeaderJson(c.map)); },
+                             "`capmap info --json`: robot, arm, voxel_size [m], origin, dims, directions, rolls, ...")
+      .def(
+          "query",
+          [](const PyCapabilityMap& c, py::handle tool, py::handle approach, double roll, py::handle base) {
+            const Eigen::Vector3d t = tripleFrom(tool, "tool");
+            const Eigen::Vector3d a = tripleFrom(approach, "approach");
+            BasePose2 b;
+            if (!base.is_none()) {
+              const Eigen::Vector3d v = tripleFrom(base, "base");
+              b = {v.x(), v.y(), v.z()};
+            }
+            return fromJson(io::capabilityAnswerJson(queryCapability(c.map, t, a, roll, b)));
+          },
+          py::arg("tool"), py::arg("approach"), py::arg("roll") = 0.0, py::arg("base") = py::none(),
+          "Is the tool at `tool` (x, y, z) [m] approaching along `approach` with `roll` [rad] reachable, from a "
+          "base at `base` (dx, dy, yaw) in the tool's frame (None: `tool` is in the base frame)? The keys of "
+          "`capmap query --json`: tool_in_base, reachable, nearest, score, index.")
+      .def("reachability_index",
+           [](const PyCapabilityMap& c) {
+             const CapabilityMapHeader& h = c.map.header();
+             py::array_t<float> a({static_cast<py::ssize_t>(h.dims[2]), static_cast<py::ssize_t>(h.dims[1]),
+                                   static_cast<py::ssize_t>(h.dims[0])});
+             float* out = a.mutable_data();
+             for (long v = 0; v < static_cast<long>(h.voxelCount()); ++v) out[v] = static_cast<float>(c.map.reachabilityIndex(v));
+             return a;
+           },
+           "the fraction of reachable samples of each voxel, float32 (nz, ny, nx): [iz, iy, ix] is the voxel whose "
+           "centre is origin + (ix + 0.5, iy + 0.5, iz + 0.5) * voxel_size in the base frame")
+      .def(
+          "save",
+          [](const PyCapabilityMap& c, const std::string& path) {
+            py::gil_scoped_release release;
+            io::saveCapabilityMap(c.map, path);
+          },
+          py::arg("path"), "writes the map file (*.capmap) atomically");
+  m.def(
+      "load_capability_map",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return PyCapabilityMap{io::loadCapabilityMap(path)};
+      },
+      py::arg("path"), "Reads a capability map file. Raises ModelError naming the file and field.");
+  const CapabilityMapOptions defaults;
+  m.def("build_capability_map", &buildCapabilityMapPy, py::arg("robot"), py::arg("arm") = "right", py::kw_only(),
+        py::arg("voxel") = defaults.voxelSize, py::arg("directions") = defaults.directions,
+        py::arg("rolls") = defaults.rolls, py::arg("jobs") = 1, py::arg("seed") = defaults.seed,
+        py::arg("restarts") = defaults.restarts, py::arg("progress") = py::none(),
+        "Builds an arm's capability map by numerical IK (KDL; `arplace capmap build`): voxel [m], approach "
+        "directions per voxel, rolls per direction. progress(done, total) after each (direction, roll) unit; "
+        "Ctrl-C stops the build once the running units are done. Releases the GIL.");
 
   py::class_<PyCatalog>(m, "Catalog", "The models a scene's objects are grasped with (models/catalog.yaml).")
       .def_static("from_dict", &catalogFromDict, py::arg("catalog"), py::arg("path") = py::none(),

@@ -7,6 +7,7 @@ scene (docs/design.md §2). See docs/python.md.
 """
 
 from ._arplace import (
+    CapabilityMap,
     Catalog,
     Error,
     InvalidInput,
@@ -17,8 +18,10 @@ from ._arplace import (
     Scene,
     Session,
     TravelTime,
+    build_capability_map,
     gather,
     learn,
+    load_capability_map,
     load_catalog,
     load_model,
     load_scene,
@@ -27,6 +30,7 @@ from ._arplace import (
 )
 
 __all__ = [
+    "CapabilityMap",
     "Catalog",
     "Error",
     "InvalidInput",
@@ -37,8 +41,10 @@ __all__ = [
     "Scene",
     "Session",
     "TravelTime",
+    "build_capability_map",
     "gather",
     "learn",
+    "load_capability_map",
     "load_catalog",
     "load_model",
     "load_scene",

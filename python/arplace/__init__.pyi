@@ -84,6 +84,33 @@ def gather(
     progress_interval: float = 0.5,
 ) -> dict[str, Any]: ...
 
+class CapabilityMap:
+    @property
+    def header(self) -> dict[str, Any]: ...
+    def query(
+        self,
+        tool: Sequence[float],
+        approach: Sequence[float],
+        roll: float = 0.0,
+        base: Optional[Sequence[float]] = None,
+    ) -> dict[str, Any]: ...
+    def reachability_index(self) -> npt.NDArray[np.float32]: ...
+    def save(self, path: str) -> None: ...
+
+def load_capability_map(path: str) -> CapabilityMap: ...
+def build_capability_map(
+    robot: str,
+    arm: str = "right",
+    *,
+    voxel: float = 0.05,
+    directions: int = 64,
+    rolls: int = 4,
+    jobs: int = 1,
+    seed: int = 1,
+    restarts: int = 8,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> CapabilityMap: ...
+
 class Catalog:
     @staticmethod
     def from_dict(catalog: dict[str, Any], path: Optional[str] = None) -> Catalog: ...
