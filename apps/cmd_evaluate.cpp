@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
-#include <set>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -50,21 +49,6 @@ std::vector<std::string> commaList(const std::string& list) {
 }
 
 // --studies: keeps the studies it names, each of which the config must have.
-void selectStudies(const EvaluateArgs& args, EvaluationConfig& config) {
-  std::set<const Study*> wanted;
-  for (const std::string& name : commaList(args.studies)) {
-    const Study* study = findStudy(name);
-    if (study == nullptr)
-      throw InvalidInput("--studies", "", "unknown study '" + name + "' (expected " + studyNames() + ")");
-    wanted.insert(study);
-  }
-  for (const Study* study : evaluationStudies())
-    if (wanted.count(study) != 0 && !study->configured(config))
-      throw InvalidInput("--studies", "", args.config + " has no " + std::string(study->name()) + " study");
-  for (const Study* study : evaluationStudies())
-    if (wanted.count(study) == 0) study->drop(config);
-}
-
 // --trials and --sweeps: the placement study's trials per level and the sweeps it keeps.
 void applyPlacementOptions(const EvaluateArgs& args, EvaluationConfig& config) {
   if (!config.placement) {
@@ -103,7 +87,7 @@ int runEvaluate(const EvaluateArgs& args) {
   requireInRange("--trials", args.trials, 0, kMaxTrials);
   const bool toStdout = checkOutputOptions({{"--json", args.json}}, {{"--out", args.out}});
   EvaluationConfig config = loadEvaluationConfig(args.config);
-  if (!args.studies.empty()) selectStudies(args, config);
+  if (!args.studies.empty()) selectStudies(config, commaList(args.studies), args.config, "--studies");
   applyPlacementOptions(args, config);
   const EvaluationSetup setup = prepareEvaluation(config);
   const bool tty = ::isatty(STDERR_FILENO) != 0;

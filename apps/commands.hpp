@@ -1,6 +1,8 @@
 #pragma once
 // Subcommands of the `arplace` program. Each cmd_*.cpp registers itself with a static
 // CommandRegistration; main() adds them in name order and runs the chosen one.
+#include "arplace/io/atomic_file.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -48,9 +50,8 @@ struct OutputOption {
 ///         directory, cannot be '-' (stdout)"
 bool checkOutputOptions(std::initializer_list<OutputOption> files, std::initializer_list<OutputOption> directories = {});
 
-/// Creates the output directory `dir` of `option` (and its parents) when missing.
-/// @throws InvalidInput "DIR: --report: cannot create the directory: <why>"
-void createOutputDirectory(const std::filesystem::path& dir, std::string_view option);
+/// io::createOutputDirectory (io/atomic_file.hpp): "DIR: --report: cannot create the directory: <why>".
+using io::createOutputDirectory;
 
 /// The CLI11 check of a seed option: an unsigned 64-bit integer as written ("-5" would wrap around).
 const CLI::Validator& seedCheck();

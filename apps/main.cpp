@@ -37,13 +37,6 @@ bool checkOutputOptions(std::initializer_list<OutputOption> files, std::initiali
   return toStdout != nullptr;
 }
 
-void createOutputDirectory(const std::filesystem::path& dir, std::string_view option) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (!ec && !std::filesystem::is_directory(dir, ec)) ec = std::make_error_code(std::errc::not_a_directory);
-  if (ec) throw InvalidInput(dir.string(), option, "cannot create the directory: " + ec.message());
-}
-
 const CLI::Validator& seedCheck() {
   static const CLI::Validator check(
       [](std::string& text) -> std::string {

@@ -5,6 +5,7 @@
 #include "study_hooks.hpp"
 
 #include <algorithm>
+#include <set>
 
 namespace arplace {
 
@@ -56,6 +57,21 @@ std::vector<std::string> writeBarCharts(const std::filesystem::path& dir,
 bool anySyntheticModel(const std::map<std::string, std::string>& modelNotes) {
   return std::any_of(modelNotes.begin(), modelNotes.end(),
                      [](const auto& n) { return n.second.find("SYNTHETIC") != std::string::npos; });
+}
+
+void selectStudies(EvaluationConfig& config, const std::vector<std::string>& names, std::string_view configName,
+                   std::string_view source) {
+  std::set<const Study*> wanted;
+  for (const std::string& name : names) {
+    const Study* study = findStudy(name);
+    if (study == nullptr) throw InvalidInput(source, "", "unknown study '" + name + "' (expected " + studyNames() + ")");
+    wanted.insert(study);
+  }
+  for (const Study* study : evaluationStudies())
+    if (wanted.count(study) != 0 && !study->configured(config))
+      throw InvalidInput(source, "", std::string(configName) + " has no " + std::string(study->name()) + " study");
+  for (const Study* study : evaluationStudies())
+    if (wanted.count(study) == 0) study->drop(config);
 }
 
 }  // namespace arplace

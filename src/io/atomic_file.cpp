@@ -226,4 +226,11 @@ std::string readFile(const std::filesystem::path& path, std::uintmax_t limit) {
   return out;
 }
 
+void createOutputDirectory(const std::filesystem::path& dir, std::string_view field) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!ec && !std::filesystem::is_directory(dir, ec)) ec = std::make_error_code(std::errc::not_a_directory);
+  if (ec) throw InvalidInput(dir.string(), field, "cannot create the directory: " + ec.message());
+}
+
 }  // namespace arplace::io

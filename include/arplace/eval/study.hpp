@@ -101,5 +101,10 @@ const Study* findStudy(std::string_view name);
 
 /// The registered studies' names joined by ", " ("placement, utility, two_objects, exploration").
 std::string studyNames();
+/// Keeps only the studies called `names` in `config` (`arplace evaluate --studies`, the Python
+/// module's evaluate(studies=...)); `configName` names the config and `source` the option in errors.
+/// @throws InvalidInput (source `source`) for an unknown name or a study the config does not have
+void selectStudies(EvaluationConfig& config, const std::vector<std::string>& names, std::string_view configName,
+                   std::string_view source);
 
 }  // namespace arplace

@@ -52,4 +52,9 @@ void syncDirectoryOf(const std::filesystem::path& file);
 ///         file (a FIFO)", "path: cannot read: file too large: N bytes (limit L bytes)"
 std::string readFile(const std::filesystem::path& path, std::uintmax_t limit = kMaxInputFileBytes);
 
+/// Creates the output directory `dir` (and its parents) when missing; `field` names the option or
+/// argument that gave it in errors. @throws InvalidInput "DIR: FIELD: cannot create the directory:
+/// <why>" (also when `dir` exists but is not a directory)
+void createOutputDirectory(const std::filesystem::path& dir, std::string_view field);
+
 }  // namespace arplace::io
