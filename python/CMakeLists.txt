@@ -14,7 +14,7 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 set(ARPLACE_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/arplace)
 pybind11_add_module(arplace_python MODULE NO_EXTRAS arplace_module.cpp)
 set_target_properties(arplace_python PROPERTIES OUTPUT_NAME _arplace LIBRARY_OUTPUT_DIRECTORY ${ARPLACE_PYTHON_DIR})
-target_link_libraries(arplace_python PRIVATE arplace::arplace arplace::io arplace::learn arplace::sim)
+target_link_libraries(arplace_python PRIVATE arplace::arplace arplace::io arplace::learn arplace::sim arplace::eval)
 arplace_target_flags(arplace_python)
 
 # The package's Python files, copied whenever they change.

@@ -12,6 +12,9 @@
 //    with the command line's messages.
 
 #include "arplace/base/error.hpp"
+#include "arplace/eval/config.hpp"
+#include "arplace/eval/report.hpp"
+#include "arplace/eval/study.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/catalog_yaml.hpp"
 #include "arplace/io/experience_store.hpp"
@@ -429,6 +432,43 @@ py::dict gatherPy(const std::string& configPath, const std::string& storePath, i
   d["wall_s"] = summary.wallS;
   d["store_rows"] = rows;
   return d;
+}
+
+// ---- evaluation -------------------------------------------------------------------------------
+
+// `arplace evaluate` from Python: the configured studies (or `studies`), then report.md,
+// summary.json and the pictures in `out` (made if missing); returns summary.json. progress(study,
+// done, total) after each work unit, serialised, with the GIL; an exception from it or Ctrl-C
+// stops the study once its running units are done, and nothing is written.
+py::object evaluatePy(const std::string& configPath, const std::string& out, int jobs,
+                      const std::optional<std::vector<std::string>>& studies, const py::object& progress) {
+  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw InvalidInput(kSource, "progress", "must be callable or None");
+  std::string summary;
+  {
+    py::gil_scoped_release release;
+    EvaluationConfig config = loadEvaluationConfig(configPath);
+    if (studies) selectStudies(config, *studies, configPath, "studies");
+    const EvaluationSetup setup = prepareEvaluation(config);
+    EvaluationResults all;
+    for (const Study* study : evaluationStudies()) {
+      if (!study->configured(setup.config)) continue;
+      StudyRunOptions options;
+      options.jobs = jobs;
+      const std::string name(study->name());
+      options.progress = [&progress, name](long done, long total) {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(name, done, total);
+      };
+      study->run(setup, options, all);
+    }
+    io::createOutputDirectory(out, "out");
+    writeEvaluationOutputs(out, setup, all);
+    summary = evaluationSummaryJson(setup, all);
+  }
+  return fromJson(summary);
 }
 
 // ---- capability maps --------------------------------------------------------------------------
@@ -859,6 +899,12 @@ PYBIND11_MODULE(_arplace, m) {
         "Builds an arm's capability map by numerical IK (KDL; `arplace capmap build`): voxel [m], approach "
         "directions per voxel, rolls per direction. progress(done, total) after each (direction, roll) unit; "
         "Ctrl-C stops the build once the running units are done. Releases the GIL.");
+
+  m.def("evaluate", &evaluatePy, py::arg("config"), py::arg("out"), py::kw_only(), py::arg("jobs") = 1,
+        py::arg("studies") = py::none(), py::arg("progress") = py::none(),
+        "Runs an evaluation config (evaluation/*.yaml) in the simulator and writes report.md, summary.json and the "
+        "pictures into `out`: `arplace evaluate`. Returns summary.json. progress(study, done, total) after each "
+        "work unit; Ctrl-C stops it cleanly (nothing is written). Releases the GIL.");
 
   py::class_<PyCatalog>(m, "Catalog", "The models a scene's objects are grasped with (models/catalog.yaml).")
       .def_static("from_dict", &catalogFromDict, py::arg("catalog"), py::arg("path") = py::none(),

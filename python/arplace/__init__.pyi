@@ -111,6 +111,15 @@ def build_capability_map(
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> CapabilityMap: ...
 
+def evaluate(
+    config: str,
+    out: str,
+    *,
+    jobs: int = 1,
+    studies: Optional[Sequence[str]] = None,
+    progress: Optional[Callable[[str, int, int], None]] = None,
+) -> dict[str, Any]: ...
+
 class Catalog:
     @staticmethod
     def from_dict(catalog: dict[str, Any], path: Optional[str] = None) -> Catalog: ...
