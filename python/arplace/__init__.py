@@ -53,3 +53,11 @@ __all__ = [
     "query",
     "travel_time",
 ]
+
+# Classes and exceptions report the package they are used from (arplace.InvalidInput, not
+# arplace._arplace.InvalidInput).
+for _name in __all__:
+    _object = globals()[_name]
+    if isinstance(_object, type):
+        _object.__module__ = "arplace"
+del _name, _object

@@ -9,9 +9,13 @@ import pytest
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
 EXPECTED = {
+    "capability_map.py": "approaching forward: reachable",
     "draw_arplace.py": "wrote arplace.png",
+    "gather_and_learn.py": "obj2 with the learned top model",
+    "plans.py": "best plan by utility: E",
     "query_place.py": "cup1: stand at x=",
     "session_updates.py": "a stool appeared",
+    "travel_time.py": "a robot five times as fast",
 }
 
 
