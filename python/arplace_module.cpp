@@ -434,6 +434,64 @@ py::dict gatherPy(const std::string& configPath, const std::string& storePath, i
   return d;
 }
 
+// ---- episodes -------------------------------------------------------------------------------
+
+/// The episode runner of a gathering configuration (its robot, runner, grasp, arm and object):
+/// one navigate-reach-grasp-lift episode per call (3.2). Not thread-safe in C++, so calls are
+/// serialised.
+class PyEpisodeRunner {
+ public:
+  explicit PyEpisodeRunner(const std::string& configPath) {
+    py::gil_scoped_release release;
+    config_ = io::loadGatherConfig(configPath);
+    const RobotDescription robot = io::loadRobot(config_.robot);
+    if (robot.arm(config_.plan.arm) == nullptr)
+      throw InvalidInput(config_.robot.string(), "arms", "the robot has no " + std::string(toString(config_.plan.arm)) + " arm");
+    runner_ = makeRunnerFactory(config_, robot)();
+  }
+
+  py::dict run(double objDx, double objDpsi, double robDx, double robDy, double robDpsi, std::uint64_t seed) {
+    for (const auto& [v, field] : {std::pair{objDx, "obj_dx"}, std::pair{objDpsi, "obj_dpsi"}, std::pair{robDx, "rob_dx"},
+                                  std::pair{robDy, "rob_dy"}, std::pair{robDpsi, "rob_dpsi"}})
+      if (!std::isfinite(v)) throw InvalidInput(kSource, field, "must be finite");
+    EpisodeRequest r;
+    r.grasp = config_.plan.grasp;
+    r.object = config_.plan.object;
+    r.arm = config_.plan.arm;
+    r.objDx = objDx;
+    r.objDpsi = objDpsi;
+    r.robDx = robDx;
+    r.robDy = robDy;
+    r.robDpsi = robDpsi;
+    r.seed = seed;
+    EpisodeResult result;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      result = runner_->run(r);
+    }
+    py::dict d;
+    d["outcome"] = std::string(toString(result.outcome));
+    d["reason"] = result.reason;
+    d["duration_s"] = result.durationS;
+    return d;
+  }
+
+  py::dict task() const {
+    py::dict d;
+    d["grasp"] = config_.plan.grasp;
+    d["object"] = config_.plan.object;
+    d["arm"] = std::string(toString(config_.plan.arm));
+    d["runner"] = std::string(toString(config_.runner));
+    return d;
+  }
+
+ private:
+  io::GatherConfig config_;
+  std::unique_ptr<EpisodeRunner> runner_;
+  std::mutex mutex_;
+};
+
 // ---- evaluation -------------------------------------------------------------------------------
 
 // `arplace evaluate` from Python: the configured studies (or `studies`), then report.md,
@@ -899,6 +957,18 @@ PYBIND11_MODULE(_arplace, m) {
         "Builds an arm's capability map by numerical IK (KDL; `arplace capmap build`): voxel [m], approach "
         "directions per voxel, rolls per direction. progress(done, total) after each (direction, roll) unit; "
         "Ctrl-C stops the build once the running units are done. Releases the GIL.");
+
+  py::class_<PyEpisodeRunner>(m, "EpisodeRunner",
+                              "The episode runner of a gathering configuration (configs/gather_*.yaml: robot, runner "
+                              "mujoco | analytic, grasp, arm, object): one navigate-reach-grasp-lift episode per run().")
+      .def(py::init<const std::string&>(), py::arg("config"))
+      .def("run", &PyEpisodeRunner::run, py::arg("obj_dx"), py::arg("obj_dpsi"), py::arg("rob_dx"), py::arg("rob_dy"),
+           py::arg("rob_dpsi") = 0.0, py::arg("seed") = 0,
+           "One episode in the relative feature space (docs/design.md §2): the object at obj_dx [m] from the edge "
+           "turned by obj_dpsi [rad], the base commanded to (rob_dx, rob_dy) [m] with yaw rob_dpsi [rad], the "
+           "episode's random stream `seed` (a stored row's sim_seed). Returns outcome (success | failure | "
+           "unreachable), reason and duration_s (simulated). Releases the GIL.")
+      .def_property_readonly("task", &PyEpisodeRunner::task, "grasp, object, arm and runner of the configuration");
 
   m.def("evaluate", &evaluatePy, py::arg("config"), py::arg("out"), py::kw_only(), py::arg("jobs") = 1,
         py::arg("studies") = py::none(), py::arg("progress") = py::none(),

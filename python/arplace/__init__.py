@@ -9,6 +9,7 @@ scene (docs/design.md §2). See docs/python.md.
 from ._arplace import (
     CapabilityMap,
     Catalog,
+    EpisodeRunner,
     Error,
     InvalidInput,
     LearnResult,
@@ -33,6 +34,7 @@ from ._arplace import (
 __all__ = [
     "CapabilityMap",
     "Catalog",
+    "EpisodeRunner",
     "Error",
     "InvalidInput",
     "LearnResult",

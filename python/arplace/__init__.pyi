@@ -111,6 +111,14 @@ def build_capability_map(
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> CapabilityMap: ...
 
+class EpisodeRunner:
+    def __init__(self, config: str) -> None: ...
+    def run(
+        self, obj_dx: float, obj_dpsi: float, rob_dx: float, rob_dy: float, rob_dpsi: float = 0.0, seed: int = 0
+    ) -> dict[str, Any]: ...
+    @property
+    def task(self) -> dict[str, str]: ...
+
 def evaluate(
     config: str,
     out: str,

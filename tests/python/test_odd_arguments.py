@@ -14,7 +14,7 @@ ODD = [None, math.nan, math.inf, -math.inf, -1, 10 ** 30, "", "x" * 1000, [], {}
 ALLOWED = (arplace.Error, TypeError, ValueError)
 
 
-def calls(root, kitchen_path, scene, catalog, session, travel, capmap, model):
+def calls(root, kitchen_path, scene, catalog, session, travel, capmap, model, runner):
     """(name, function, positional arguments, keyword arguments): valid calls to vary."""
     store = str(root / "data" / "top_right.csv.gz")
     smoke = str(root / "configs" / "gather_smoke.yaml")
@@ -45,6 +45,10 @@ def calls(root, kitchen_path, scene, catalog, session, travel, capmap, model):
          {"voxel": 0.3, "directions": 2, "rolls": 1, "jobs": 1, "seed": 1, "restarts": 0}),
         ("load_model", arplace.load_model, [str(root / "models" / "top_right.gsm.json")], {}),
         ("Model.save", model.save, ["/nonexistent-dir/x.gsm.json"], {}),
+        ("EpisodeRunner", arplace.EpisodeRunner, [smoke], {}),
+        ("EpisodeRunner.run", runner.run, [0.2, 0.0, -0.7, 0.0], {"rob_dpsi": 0.0, "seed": 1}),
+        ("evaluate", arplace.evaluate, [str(root / "evaluation" / "smoke.yaml"), "out"],
+         {"jobs": 1, "studies": ["no_such_study"]}),
     ]
 
 
@@ -55,8 +59,9 @@ def test_no_crash_on_odd_arguments(root, kitchen_path, catalog, tmp_path, monkey
     travel = arplace.travel_time(scene)
     capmap = arplace.load_capability_map(str(root / "maps" / "b21r_right.capmap"))
     model = arplace.load_model(str(root / "models" / "top_right.gsm.json"))
+    runner = arplace.EpisodeRunner(str(root / "configs" / "gather_smoke.yaml"))
     tried = 0
-    for name, function, args, kwargs in calls(root, kitchen_path, scene, catalog, session, travel, capmap, model):
+    for name, function, args, kwargs in calls(root, kitchen_path, scene, catalog, session, travel, capmap, model, runner):
         slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
         for kind, slot in slots:
             for odd in ODD:
