@@ -78,12 +78,6 @@ std::string clock(double seconds) {
   return buf;
 }
 
-nlohmann::json countsJson(const std::map<std::string, long>& counts) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, count] : counts) j[name] = count;
-  return j;
-}
-
 int runGather(const GatherArgs& args) {
   const io::GatherConfig config = io::loadGatherConfig(args.config);
   GatherShard shard = parseShard(args.shard);
@@ -147,17 +141,7 @@ int runGather(const GatherArgs& args) {
     j["object"] = config.plan.object;
     j["runner"] = std::string(toString(config.runner));
     j["strategy"] = config.plan.strategy == GatherStrategy::Grid ? "grid" : "human_biased";
-    j["requests"] = summary.requests;
-    j["already_stored"] = summary.alreadyStored;
-    j["executed"] = summary.executed;
-    j["labelled"] = summary.labelled;
-    j["committed"] = summary.committed;
-    j["outcomes"] = countsJson(summary.outcomes);
-    j["reasons"] = countsJson(summary.reasons);
-    j["saved_by_prefilter"] = countsJson(summary.savedByPrefilter);
-    j["rings"] = summary.rings;
-    j["complete"] = summary.complete;
-    j["wall_s"] = summary.wallS;
+    j.update(nlohmann::json::parse(gatherSummaryJson(summary)));
     j["store_rows"] = store.count();
     io::writeFileAtomically(jsonPath, j.dump(2) + "\n");
   }

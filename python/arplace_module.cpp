@@ -367,12 +367,6 @@ std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string
 
 // ---- gathering ------------------------------------------------------------------------------
 
-py::dict countsDict(const std::map<std::string, long>& counts) {
-  py::dict d;
-  for (const auto& [k, v] : counts) d[py::str(k)] = v;
-  return d;
-}
-
 // `arplace gather` from Python. The progress callback (and, without one, a check for signals) runs
 // on the calling thread between episodes with the GIL held; an exception it raises, or Ctrl-C,
 // stops the gathering after committing the rows finished so far (the next gather resumes there).
@@ -418,18 +412,7 @@ py::dict gatherPy(const std::string& configPath, const std::string& storePath, i
     summary = gather(config.plan, factory, prefilters, store, options);
     rows = store.count();
   }
-  py::dict d;
-  d["requests"] = summary.requests;
-  d["already_stored"] = summary.alreadyStored;
-  d["executed"] = summary.executed;
-  d["labelled"] = summary.labelled;
-  d["committed"] = summary.committed;
-  d["outcomes"] = countsDict(summary.outcomes);
-  d["reasons"] = countsDict(summary.reasons);
-  d["saved_by_prefilter"] = countsDict(summary.savedByPrefilter);
-  d["rings"] = summary.rings;
-  d["complete"] = summary.complete;
-  d["wall_s"] = summary.wallS;
+  py::dict d = fromJson(gatherSummaryJson(summary));
   d["store_rows"] = rows;
   return d;
 }

@@ -7,6 +7,8 @@
 #include "arplace/geometry/pose.hpp"
 #include "arplace/sim/objects.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <charconv>
@@ -480,6 +482,26 @@ std::string formatGatherSummary(const GatherSummary& s) {
   std::snprintf(line, sizeof line, "  wall time %.2f s\n", s.wallS);
   out += line;
   return out;
+}
+
+std::string gatherSummaryJson(const GatherSummary& summary) {
+  const auto counts = [](const std::map<std::string, long>& c) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [name, count] : c) j[name] = count;
+    return j;
+  };
+  const nlohmann::json j = {{"requests", summary.requests},
+                            {"already_stored", summary.alreadyStored},
+                            {"executed", summary.executed},
+                            {"labelled", summary.labelled},
+                            {"committed", summary.committed},
+                            {"outcomes", counts(summary.outcomes)},
+                            {"reasons", counts(summary.reasons)},
+                            {"saved_by_prefilter", counts(summary.savedByPrefilter)},
+                            {"rings", summary.rings},
+                            {"complete", summary.complete},
+                            {"wall_s", summary.wallS}};
+  return j.dump(2) + "\n";
 }
 
 }  // namespace arplace

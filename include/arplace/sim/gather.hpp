@@ -102,5 +102,9 @@ std::optional<Eigen::Isometry3d> requestGraspPose(const EpisodeRequest& request,
 
 /// A plain-text summary: one line per count (for stderr and reports).
 std::string formatGatherSummary(const GatherSummary& summary);
+/// The counts as JSON (`arplace gather --json`, the Python module's gather): {"requests",
+/// "already_stored", "executed", "labelled", "committed", "outcomes": {...}, "reasons": {...},
+/// "saved_by_prefilter": {...}, "rings", "complete", "wall_s"}.
+std::string gatherSummaryJson(const GatherSummary& summary);
 
 }  // namespace arplace
