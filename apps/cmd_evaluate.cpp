@@ -48,7 +48,6 @@ std::vector<std::string> commaList(const std::string& list) {
   return out;
 }
 
-// --studies: keeps the studies it names, each of which the config must have.
 // --trials and --sweeps: the placement study's trials per level and the sweeps it keeps.
 void applyPlacementOptions(const EvaluateArgs& args, EvaluationConfig& config) {
   if (!config.placement) {

@@ -11,6 +11,20 @@
 //  - arplace::InvalidInput, ModelError and Error become arplace.InvalidInput, ModelError and Error
 //    with the command line's messages.
 
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
 #include "arplace/base/error.hpp"
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/report.hpp"
@@ -25,8 +39,8 @@
 #include "arplace/io/strict_yaml.hpp"
 #include "arplace/learn/learner.hpp"
 #include "arplace/pipeline/report.hpp"
-#include "arplace/place/obstacles.hpp"
 #include "arplace/pipeline/session.hpp"
+#include "arplace/place/obstacles.hpp"
 #include "arplace/sim/capability_map.hpp"
 #include "arplace/sim/capability_map_file.hpp"
 #include "arplace/sim/gather.hpp"
@@ -34,20 +48,6 @@
 #include "arplace/sim/runner_config.hpp"
 #include "arplace/utility/passability.hpp"
 #include "arplace/utility/travel_time.hpp"
-
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <filesystem>
-#include <thread>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <string>
-#include <vector>
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -110,8 +110,9 @@ void emitYaml(YAML::Emitter& out, py::handle value, const std::string& field, in
   } else if (py::hasattr(value, "tolist")) {  // numpy arrays and scalars
     emitYaml(out, value.attr("tolist")(), field, depth);
   } else {
-    throw InvalidInput(kSource, field.empty() ? "scene" : field,
-                       "cannot be given as " + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+    throw InvalidInput(
+        kSource, field.empty() ? "scene" : field,
+        "cannot be given as " + py::str(py::type::of(value).attr("__name__")).cast<std::string>());
   }
 }
 
@@ -129,7 +130,7 @@ PyScene sceneFromDict(const py::dict& d, const std::optional<std::string>& path)
 // model file relative to `path`'s directory.
 PyCatalog catalogFromDict(const py::dict& d, const std::optional<std::string>& path) {
   const fs::path at = path ? fs::path(*path) : fs::current_path() / "catalog.yaml";
-  py::dict copy(d);
+  py::dict copy = d.attr("copy")();                     // shallow: the caller's dict is not changed
   std::map<std::string, GeneralizedSuccessModel> held;  // entry -> model
   if (copy.contains("grasps") && py::isinstance<py::dict>(copy["grasps"])) {
     py::dict grasps;
@@ -141,7 +142,8 @@ PyCatalog catalogFromDict(const py::dict& d, const std::optional<std::string>& p
       py::dict entries;
       for (const auto& [a, m] : arms.cast<py::dict>()) {
         if (py::isinstance<PyModel>(m)) {
-          const std::string entry = "<model " + py::str(g).cast<std::string>() + "/" + py::str(a).cast<std::string>() + ">";
+          const std::string entry =
+              "<model " + py::str(g).cast<std::string>() + "/" + py::str(a).cast<std::string>() + ">";
           held.emplace(entry, m.cast<const PyModel&>().model);
           entries[a] = py::str(entry);
         } else {
@@ -156,12 +158,13 @@ PyCatalog catalogFromDict(const py::dict& d, const std::optional<std::string>& p
   emitYaml(out, copy, "", 0);
   const std::string text = out.c_str();
   py::gil_scoped_release release;
-  ModelCatalog c = io::buildCatalog(text, at.string(), [&](const std::string&, Arm, const std::string& entry) {
-    const auto it = held.find(entry);
-    if (it != held.end()) return std::pair<GeneralizedSuccessModel, std::string>(it->second, entry);
-    const fs::path file = at.parent_path() / entry;
-    return std::pair<GeneralizedSuccessModel, std::string>(io::loadModel(file), file.string());
-  });
+  ModelCatalog c =
+      io::buildCatalog(text, at.string(), [&](const std::string&, Arm, const std::string& entry) {
+        const auto it = held.find(entry);
+        if (it != held.end()) return std::pair<GeneralizedSuccessModel, std::string>(it->second, entry);
+        const fs::path file = at.parent_path() / entry;
+        return std::pair<GeneralizedSuccessModel, std::string>(io::loadModel(file), file.string());
+      });
   return PyCatalog{std::move(c), at.parent_path()};
 }
 
@@ -188,7 +191,8 @@ T castField(py::handle v, const std::string& field, const char* expected) {
   try {
     return py::cast<T>(v);
   } catch (const py::cast_error&) {
-    throw InvalidInput(kSource, field, std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
+    throw InvalidInput(kSource, field,
+                       std::string("expected ") + expected + ", got " + py::repr(v).cast<std::string>());
   }
 }
 
@@ -204,7 +208,8 @@ py::object view(const Grid& grid, py::handle owner) {
   if (grid.data().empty()) return py::none();
   const GridGeometry& g = grid.geometry();
   const auto h = static_cast<py::ssize_t>(g.height), w = static_cast<py::ssize_t>(g.width);
-  py::array_t<float> a({h, w}, {w * static_cast<py::ssize_t>(sizeof(float)), static_cast<py::ssize_t>(sizeof(float))},
+  py::array_t<float> a({h, w},
+                       {w * static_cast<py::ssize_t>(sizeof(float)), static_cast<py::ssize_t>(sizeof(float))},
                        grid.data().data(), owner);
   a.attr("flags").attr("writeable") = false;
   return a;
@@ -221,7 +226,8 @@ Cells cellsOf(const Grid& g) { return {std::vector<float>(g.data().begin(), g.da
 
 py::object toArray(const Cells& cells) {
   if (cells.values.empty()) return py::none();
-  py::array_t<float> a({static_cast<py::ssize_t>(cells.geometry.height), static_cast<py::ssize_t>(cells.geometry.width)});
+  py::array_t<float> a(
+      {static_cast<py::ssize_t>(cells.geometry.height), static_cast<py::ssize_t>(cells.geometry.width)});
   std::copy(cells.values.begin(), cells.values.end(), a.mutable_data());
   return a;
 }
@@ -245,7 +251,8 @@ std::vector<std::string> queriedObjects(const PyScene& s, const std::optional<st
   if (object && objects) throw InvalidInput(kSource, "object/objects", "give one of them, not both");
   if (objects) {
     if (objects->size() != 2)
-      throw InvalidInput(kSource, "objects", "expected two object names, got " + std::to_string(objects->size()));
+      throw InvalidInput(kSource, "objects",
+                         "expected two object names, got " + std::to_string(objects->size()));
     return *objects;
   }
   if (object) return {*object};
@@ -256,20 +263,23 @@ std::vector<std::string> queriedObjects(const PyScene& s, const std::optional<st
 }
 
 // The catalog given, else the one of the scene's models directory, loaded into `loaded`.
-const ModelCatalog& catalogFor(const PyScene& s, const PyCatalog* catalog, std::optional<ModelCatalog>& loaded) {
+const ModelCatalog& catalogFor(const PyScene& s, const PyCatalog* catalog,
+                               std::optional<ModelCatalog>& loaded) {
   if (catalog != nullptr) return catalog->catalog;
   loaded = io::loadCatalog(io::modelsDirectory(s.scene, s.path));
   return *loaded;
 }
 
 std::unique_ptr<PyQueryResult> query(const PyScene& s, const std::optional<std::string>& object,
-                                     const std::optional<std::vector<std::string>>& objects, const PyCatalog* catalog,
-                                     bool diagnose, bool layers, bool plans, bool completeTravel, double repellerRadius) {
+                                     const std::optional<std::vector<std::string>>& objects,
+                                     const PyCatalog* catalog, bool diagnose, bool layers, bool plans,
+                                     bool completeTravel, double repellerRadius) {
   const std::vector<std::string> names = queriedObjects(s, object, objects);
   if (!(repellerRadius >= kMinRepellerRadius && repellerRadius <= kMaxRepellerRadius))
     throw InvalidInput(kSource, "repeller_radius",
-                       "must be in [" + io::yaml::formatNumber(kMinRepellerRadius) + ", " + io::yaml::formatNumber(kMaxRepellerRadius) +
-                           "] m, got " + io::yaml::formatNumber(repellerRadius));
+                       "must be in [" + io::yaml::formatNumber(kMinRepellerRadius) + ", " +
+                           io::yaml::formatNumber(kMaxRepellerRadius) + "] m, got " +
+                           io::yaml::formatNumber(repellerRadius));
   auto out = std::make_unique<PyQueryResult>();
   py::gil_scoped_release release;
   AnswerOptions options;
@@ -279,7 +289,8 @@ std::unique_ptr<PyQueryResult> query(const PyScene& s, const std::optional<std::
   options.completeTravel = completeTravel || layers;
   options.repellerOptions.radius = repellerRadius;
   std::optional<ModelCatalog> loaded;
-  out->answer = answerQuery(s.scene, catalogFor(s, catalog, loaded), names, sceneGridGeometry(s.scene), options);
+  out->answer =
+      answerQuery(s.scene, catalogFor(s, catalog, loaded), names, sceneGridGeometry(s.scene), options);
   return out;
 }
 
@@ -299,7 +310,8 @@ py::dict costDict(const TravelCost& c) {
   return d;
 }
 
-std::unique_ptr<PyTravelTime> travelTime(const PyScene& s, const PyCatalog* catalog, double speed, double turnSpeed) {
+std::unique_ptr<PyTravelTime> travelTime(const PyScene& s, const PyCatalog* catalog, double speed,
+                                         double turnSpeed) {
   MotionModel model;
   model.forwardSpeed = model.backwardSpeed = speed;
   model.turnLeftSpeed = model.turnRightSpeed = turnSpeed;
@@ -333,13 +345,15 @@ struct PyLearnResult {
   bool evaluated = false;
 };
 
-std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string& grasp, const std::string& arm,
-                                     const std::string& robot, double energy, std::uint64_t seed, int jobs, bool evaluate,
+std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string& grasp,
+                                     const std::string& arm, const std::string& robot, double energy,
+                                     std::uint64_t seed, int jobs, bool evaluate,
                                      std::optional<bool> orientationFree) {
   const std::optional<Arm> a = armFromString(arm);
   if (!a) throw InvalidInput(kSource, "arm", "expected 'right' or 'left', got '" + arm + "'");
   if (grasp.empty()) throw InvalidInput(kSource, "grasp", "must not be empty");
-  if (!(energy > 0.0 && energy <= 1.0)) throw InvalidInput(kSource, "energy", "must be in (0, 1], got " + io::yaml::formatNumber(energy));
+  if (!(energy > 0.0 && energy <= 1.0))
+    throw InvalidInput(kSource, "energy", "must be in (0, 1], got " + io::yaml::formatNumber(energy));
   if (jobs < 0 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [0, 1024] (0: every core)");
   LearnOptions options;
   options.grasp = grasp;
@@ -374,7 +388,8 @@ py::dict gatherPy(const std::string& configPath, const std::string& storePath, i
                   std::optional<std::pair<int, int>> shard, const py::object& progress, double interval) {
   if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
   if (limit < 0 || limit > 1'000'000'000L) throw InvalidInput(kSource, "limit", "must be in [0, 1e9]");
-  if (!(interval >= 0.0 && interval <= 3600.0)) throw InvalidInput(kSource, "progress_interval", "must be in [0, 3600] s");
+  if (!(interval >= 0.0 && interval <= 3600.0))
+    throw InvalidInput(kSource, "progress_interval", "must be in [0, 3600] s");
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw InvalidInput(kSource, "progress", "must be callable or None");
   GatherOptions options;
@@ -429,13 +444,15 @@ class PyEpisodeRunner {
     config_ = io::loadGatherConfig(configPath);
     const RobotDescription robot = io::loadRobot(config_.robot);
     if (robot.arm(config_.plan.arm) == nullptr)
-      throw InvalidInput(config_.robot.string(), "arms", "the robot has no " + std::string(toString(config_.plan.arm)) + " arm");
+      throw InvalidInput(config_.robot.string(), "arms",
+                         "the robot has no " + std::string(toString(config_.plan.arm)) + " arm");
     runner_ = makeRunnerFactory(config_, robot)();
   }
 
   py::dict run(double objDx, double objDpsi, double robDx, double robDy, double robDpsi, std::uint64_t seed) {
-    for (const auto& [v, field] : {std::pair{objDx, "obj_dx"}, std::pair{objDpsi, "obj_dpsi"}, std::pair{robDx, "rob_dx"},
-                                  std::pair{robDy, "rob_dy"}, std::pair{robDpsi, "rob_dpsi"}})
+    for (const auto& [v, field] :
+         {std::pair{objDx, "obj_dx"}, std::pair{objDpsi, "obj_dpsi"}, std::pair{robDx, "rob_dx"},
+          std::pair{robDy, "rob_dy"}, std::pair{robDpsi, "rob_dpsi"}})
       if (!std::isfinite(v)) throw InvalidInput(kSource, field, "must be finite");
     EpisodeRequest r;
     r.grasp = config_.plan.grasp;
@@ -522,12 +539,14 @@ struct PyCapabilityMap {
 
 Eigen::Vector3d tripleFrom(py::handle v, const std::string& field) {
   const auto seq = castField<std::vector<double>>(v, field, "three numbers");
-  if (seq.size() != 3) throw InvalidInput(kSource, field, "expected three numbers, got " + std::to_string(seq.size()));
+  if (seq.size() != 3)
+    throw InvalidInput(kSource, field, "expected three numbers, got " + std::to_string(seq.size()));
   return Eigen::Vector3d(seq[0], seq[1], seq[2]);
 }
 
-std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPath, const std::string& arm, double voxel,
-                                                      int directions, int rolls, int jobs, std::uint64_t seed, int restarts,
+std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPath, const std::string& arm,
+                                                      double voxel, int directions, int rolls, int jobs,
+                                                      std::uint64_t seed, int restarts,
                                                       const py::object& progress) {
   const std::optional<Arm> side = armFromString(arm);
   if (!side) throw InvalidInput(kSource, "arm", "expected 'right' or 'left', got '" + arm + "'");
@@ -560,19 +579,23 @@ std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPa
 
 Pose2 poseFrom(py::handle v, const std::string& field) {
   const auto seq = castField<std::vector<double>>(v, field, "(x, y, yaw)");
-  if (seq.size() != 3) throw InvalidInput(kSource, field, "expected (x, y, yaw), got " + std::to_string(seq.size()) + " numbers");
+  if (seq.size() != 3)
+    throw InvalidInput(kSource, field,
+                       "expected (x, y, yaw), got " + std::to_string(seq.size()) + " numbers");
   return Pose2{seq[0], seq[1], seq[2]};
 }
 
 Vector2 pointFrom(py::handle v, const std::string& field) {
   const auto seq = castField<std::vector<double>>(v, field, "(x, y)");
-  if (seq.size() != 2) throw InvalidInput(kSource, field, "expected (x, y), got " + std::to_string(seq.size()) + " numbers");
+  if (seq.size() != 2)
+    throw InvalidInput(kSource, field, "expected (x, y), got " + std::to_string(seq.size()) + " numbers");
   return Vector2(seq[0], seq[1]);
 }
 
 // A square matrix of size 2 or 3 as a 3x3 (a 2x2 has zero yaw entries, as in the scene file).
 Matrix3 covarianceFrom(py::handle v, const std::string& field, bool allowTwo) {
-  const auto rows = matrixRows(py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
+  const auto rows = matrixRows(
+      py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
   const std::size_t n = rows.size();
   const bool square = std::all_of(rows.begin(), rows.end(), [&](const auto& r) { return r.size() == n; });
   if (!square || !(n == 3 || (allowTwo && n == 2)))
@@ -584,8 +607,10 @@ Matrix3 covarianceFrom(py::handle v, const std::string& field, bool allowTwo) {
 }
 
 Matrix2 covariance2From(py::handle v, const std::string& field) {
-  const auto rows = matrixRows(py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
-  if (rows.size() != 2 || rows[0].size() != 2 || rows[1].size() != 2) throw InvalidInput(kSource, field, "expected a 2x2 matrix");
+  const auto rows = matrixRows(
+      py::hasattr(v, "tolist") ? v.attr("tolist")() : py::reinterpret_borrow<py::object>(v), field);
+  if (rows.size() != 2 || rows[0].size() != 2 || rows[1].size() != 2)
+    throw InvalidInput(kSource, field, "expected a 2x2 matrix");
   Matrix2 m;
   m << rows[0][0], rows[0][1], rows[1][0], rows[1][1];
   return m;
@@ -635,20 +660,26 @@ class PySession {
       } else if (key == "robot_covariance") {
         next.robot.covariance = covarianceFrom(v, key, true);
       } else if (key == "objects") {
-        for (const auto& [name, fields] : castField<py::dict>(v, key, "a dict")) updateObject(next, name.cast<std::string>(), castField<py::dict>(fields, key, "a dict"));
+        for (const auto& [name, fields] : castField<py::dict>(v, key, "a dict"))
+          updateObject(next, name.cast<std::string>(), castField<py::dict>(fields, key, "a dict"));
       } else if (key == "add_obstacles") {
-        for (py::handle o : castField<py::list>(v, key, "a list")) next.obstacles.push_back(obstacleFrom(castField<py::dict>(o, key, "a dict")));
+        for (py::handle o : castField<py::list>(v, key, "a list"))
+          next.obstacles.push_back(obstacleFrom(castField<py::dict>(o, key, "a dict")));
       } else if (key == "remove_obstacles") {
         for (py::handle o : castField<py::list>(v, key, "a list")) {
           const std::string name = castField<std::string>(o, key, "a name");
-          const auto it = std::find_if(next.obstacles.begin(), next.obstacles.end(), [&](const Obstacle& x) { return x.name == name; });
-          if (it == next.obstacles.end()) throw InvalidInput(kSource, "remove_obstacles", "no obstacle named '" + name + "'");
+          const auto it = std::find_if(next.obstacles.begin(), next.obstacles.end(),
+                                       [&](const Obstacle& x) { return x.name == name; });
+          if (it == next.obstacles.end())
+            throw InvalidInput(kSource, "remove_obstacles", "no obstacle named '" + name + "'");
           next.obstacles.erase(it);
         }
       } else if (key == "move_obstacles") {
         for (const auto& [name, pose] : castField<py::dict>(v, key, "a dict")) {
           Obstacle* o = findNamed(next.obstacles, name.cast<std::string>());
-          if (o == nullptr) throw InvalidInput(kSource, "move_obstacles", "no obstacle named '" + name.cast<std::string>() + "'");
+          if (o == nullptr)
+            throw InvalidInput(kSource, "move_obstacles",
+                               "no obstacle named '" + name.cast<std::string>() + "'");
           o->pose = poseFrom(pose, "move_obstacles." + o->name);
         }
       } else if (key == "failures") {
@@ -713,13 +744,15 @@ class PySession {
       if (key == "position") {
         o->position = pointFrom(v, field);
       } else if (key == "yaw") {
-        o->yaw = v.is_none() ? std::nullopt : std::optional<double>(castField<double>(v, field, "a number or None"));
+        o->yaw = v.is_none() ? std::nullopt
+                             : std::optional<double>(castField<double>(v, field, "a number or None"));
       } else if (key == "covariance") {
         o->covariance = covarianceFrom(v, field, true);
       } else if (key == "types") {
         o->types.clear();
         for (const auto& [t, p] : castField<py::dict>(v, field, "a dict type -> probability"))
-          o->types.emplace_back(castField<std::string>(t, field, "a type name"), castField<double>(p, field, "a number"));
+          o->types.emplace_back(castField<std::string>(t, field, "a type name"),
+                                castField<double>(p, field, "a number"));
       } else {
         throw InvalidInput(kSource, field, "unknown field; known: position, yaw, covariance, types");
       }
@@ -730,12 +763,19 @@ class PySession {
     Obstacle o;
     for (const auto& [k, v] : d) {
       const std::string key = k.cast<std::string>();
-      if (key == "name") o.name = castField<std::string>(v, "add_obstacles.name", "a name");
-      else if (key == "pose") o.pose = poseFrom(v, "add_obstacles.pose");
-      else if (key == "length") o.length = castField<double>(v, "add_obstacles.length", "a number [m]");
-      else if (key == "width") o.width = castField<double>(v, "add_obstacles.width", "a number [m]");
-      else if (key == "covariance") o.covariance = covariance2From(v, "add_obstacles.covariance");
-      else throw InvalidInput(kSource, "add_obstacles." + key, "unknown field; known: name, pose, length, width, covariance");
+      if (key == "name")
+        o.name = castField<std::string>(v, "add_obstacles.name", "a name");
+      else if (key == "pose")
+        o.pose = poseFrom(v, "add_obstacles.pose");
+      else if (key == "length")
+        o.length = castField<double>(v, "add_obstacles.length", "a number [m]");
+      else if (key == "width")
+        o.width = castField<double>(v, "add_obstacles.width", "a number [m]");
+      else if (key == "covariance")
+        o.covariance = covariance2From(v, "add_obstacles.covariance");
+      else
+        throw InvalidInput(kSource, "add_obstacles." + key,
+                           "unknown field; known: name, pose, length, width, covariance");
     }
     if (o.name.empty()) throw InvalidInput(kSource, "add_obstacles.name", "every obstacle needs a name");
     return o;
@@ -752,7 +792,8 @@ class PySession {
 PYBIND11_MODULE(_arplace, m) {
   using namespace arplace;
   using namespace arplace::python;
-  m.doc() = "ARPlace: where a mobile manipulator should stand so that its next grasp succeeds (docs/python.md)";
+  m.doc() =
+      "ARPlace: where a mobile manipulator should stand so that its next grasp succeeds (docs/python.md)";
 
   // Errors, with the command line's messages (exit 2: InvalidInput, exit 3: ModelError).
   static py::exception<Error> error(m, "Error");
@@ -772,41 +813,54 @@ PYBIND11_MODULE(_arplace, m) {
     }
   });
 
-  py::class_<PyScene>(m, "Scene", "A scene (docs/design.md §4): robot estimate, tables, obstacles, objects, map.")
-      .def_static("from_dict", &sceneFromDict, py::arg("scene"), py::arg("path") = py::none(),
-                  "A scene from a dict with the fields of a *.scene.yaml file, validated by the same code with "
-                  "the same messages. `path` stands for the file: relative `models` and `map.file` are resolved "
-                  "against its directory (default: ./scene.yaml).")
-      .def_property_readonly("objects", [](const PyScene& s) { return objectNames(s.scene); },
-                             "the object names, in scene order")
-      .def_property_readonly("robot_pose", [](const PyScene& s) {
-        const Pose2& p = s.scene.robot.pose;
-        return py::make_tuple(p.x, p.y, p.yaw);
-      }, "the robot's mean pose (x, y, yaw) [m, rad] in W")
-      .def_property_readonly("shapes", [](const PyScene& s) {
-        py::list out;
-        for (const ObstacleShape& shape : sceneObstacleShapes(s.scene)) {
-          py::list outline;
-          for (const Vector2& v : shape.outline) outline.append(py::make_tuple(v.x(), v.y()));
-          py::dict d;
-          d["name"] = shape.name;
-          d["outline"] = outline;
-          out.append(d);
-        }
-        return out;
-      }, "every table, then every obstacle: name ('tables[0] kitchen_table') and outline, counter-clockwise "
-         "(x, y) [m] in W at the mean pose")
-      .def_property_readonly("path", [](const PyScene& s) { return s.path.string(); },
-                             "the file the scene was read from (or stands for)")
-      .def_property_readonly("grid", [](const PyScene& s) { return geometryDict(sceneGridGeometry(s.scene)); },
-                             "the world grid of a query: origin (x, y) [m] of cell (0, 0)'s corner, resolution [m], "
-                             "width, height [cells]")
+  py::class_<PyScene>(m, "Scene",
+                      "A scene (docs/design.md §4): robot estimate, tables, obstacles, objects, map.")
+      .def_static(
+          "from_dict", &sceneFromDict, py::arg("scene"), py::arg("path") = py::none(),
+          "A scene from a dict with the fields of a *.scene.yaml file, validated by the same code with "
+          "the same messages. `path` stands for the file: relative `models` and `map.file` are resolved "
+          "against its directory (default: ./scene.yaml).")
+      .def_property_readonly(
+          "objects", [](const PyScene& s) { return objectNames(s.scene); },
+          "the object names, in scene order")
+      .def_property_readonly(
+          "robot_pose",
+          [](const PyScene& s) {
+            const Pose2& p = s.scene.robot.pose;
+            return py::make_tuple(p.x, p.y, p.yaw);
+          },
+          "the robot's mean pose (x, y, yaw) [m, rad] in W")
+      .def_property_readonly(
+          "shapes",
+          [](const PyScene& s) {
+            py::list out;
+            for (const ObstacleShape& shape : sceneObstacleShapes(s.scene)) {
+              py::list outline;
+              for (const Vector2& v : shape.outline) outline.append(py::make_tuple(v.x(), v.y()));
+              py::dict d;
+              d["name"] = shape.name;
+              d["outline"] = outline;
+              out.append(d);
+            }
+            return out;
+          },
+          "every table, then every obstacle: name ('tables[0] kitchen_table') and outline, counter-clockwise "
+          "(x, y) [m] in W at the mean pose")
+      .def_property_readonly(
+          "path", [](const PyScene& s) { return s.path.string(); },
+          "the file the scene was read from (or stands for)")
+      .def_property_readonly(
+          "grid", [](const PyScene& s) { return geometryDict(sceneGridGeometry(s.scene)); },
+          "the world grid of a query: origin (x, y) [m] of cell (0, 0)'s corner, resolution [m], "
+          "width, height [cells]")
       .def_property_readonly("models_directory",
                              [](const PyScene& s) { return io::modelsDirectory(s.scene, s.path).string(); })
-      .def("to_yaml", [](const PyScene& s) { return io::sceneToYaml(s.scene); },
-           "the scene as *.scene.yaml text (read back to an equal scene)")
+      .def(
+          "to_yaml", [](const PyScene& s) { return io::sceneToYaml(s.scene); },
+          "the scene as *.scene.yaml text (read back to an equal scene)")
       .def("__repr__", [](const PyScene& s) {
-        return "<arplace.Scene " + s.path.string() + ": " + std::to_string(s.scene.objects.size()) + " objects>";
+        return "<arplace.Scene " + s.path.string() + ": " + std::to_string(s.scene.objects.size()) +
+               " objects>";
       });
 
   m.def(
@@ -815,17 +869,21 @@ PYBIND11_MODULE(_arplace, m) {
         py::gil_scoped_release release;
         return PyScene{io::loadScene(path), path};
       },
-      py::arg("path"), "Reads a *.scene.yaml file and the map it names. Raises InvalidInput naming file and field.");
+      py::arg("path"),
+      "Reads a *.scene.yaml file and the map it names. Raises InvalidInput naming file and field.");
 
-  py::class_<PyModel>(m, "Model", "A Generalized Success Model (docs/design.md §3): p(success) of a grasp and arm "
-                                   "as a function of the robot's pose relative to the table edge and the object.")
+  py::class_<PyModel>(m, "Model",
+                      "A Generalized Success Model (docs/design.md §3): p(success) of a grasp and arm "
+                      "as a function of the robot's pose relative to the table edge and the object.")
       .def_property_readonly("grasp", [](const PyModel& x) { return x.model.grasp; })
       .def_property_readonly("arm", [](const PyModel& x) { return std::string(toString(x.model.arm)); })
-      .def_property_readonly("features", [](const PyModel& x) { return x.model.features; },
-                             "the task parameters it depends on: ['dx_obj', 'dpsi_obj'] or ['dx_obj']")
+      .def_property_readonly(
+          "features", [](const PyModel& x) { return x.model.features; },
+          "the task parameters it depends on: ['dx_obj', 'dpsi_obj'] or ['dx_obj']")
       .def_property_readonly("modes", [](const PyModel& x) { return x.model.modeCount(); })
-      .def("to_dict", [](const PyModel& x) { return fromJson(io::modelToJson(x.model)); },
-           "the model file's JSON as Python objects")
+      .def(
+          "to_dict", [](const PyModel& x) { return fromJson(io::modelToJson(x.model)); },
+          "the model file's JSON as Python objects")
       .def(
           "save",
           [](const PyModel& x, const std::string& path) {
@@ -845,52 +903,66 @@ PYBIND11_MODULE(_arplace, m) {
       },
       py::arg("path"), "Reads a model file (*.gsm.json). Raises ModelError naming the file and field.");
 
-  py::class_<PyLearnResult>(m, "LearnResult", "The learned model and its evaluation (`arplace learn --json`).")
+  py::class_<PyLearnResult>(m, "LearnResult",
+                            "The learned model and its evaluation (`arplace learn --json`).")
       .def_property_readonly("model", [](const PyLearnResult& r) { return r.model; })
-      .def_property_readonly("poses", [](const PyLearnResult& r) { return r.poses; }, "object poses in the experience")
-      .def_property_readonly("boundaries", [](const PyLearnResult& r) { return r.boundaries; },
-                             "poses with a classification boundary")
-      .def_property_readonly("rows", [](const PyLearnResult& r) { return r.rows; }, "experiences of the grasp and arm")
-      .def_property_readonly("evaluation", [](const PyLearnResult& r) {
-        py::dict d;
-        const LearnEvaluation& e = r.evaluation;
-        d["training_accuracy"] = e.trainingAccuracy;
-        d["training_accuracy_executed"] = e.executedTrainingAccuracy;
-        if (r.evaluated) {
-          d["holdout_accuracy"] = e.holdoutAccuracy;
-          d["holdout_accuracy_executed"] = e.executedHoldoutAccuracy;
-          py::dict lpo;
-          lpo["poses"] = e.leaveOutPoses;
-          lpo["mean_landmark_error_m"] = e.leaveOutMeanError;
-          lpo["mean_iou"] = e.leaveOutMeanIou;
-          d["leave_pose_out"] = lpo;
-        }
-        return d;
-      }, "accuracies (the keys of `arplace learn --json`); hold-out and leave-pose-out with evaluate=True")
-      .def_property_readonly("timings", [](const PyLearnResult& r) {
-        py::dict d;
-        for (const StepTiming& t : r.timings) d[py::str(t.step)] = t.seconds;
-        return d;
-      }, "[s] per step (3.3-3.5)");
+      .def_property_readonly(
+          "poses", [](const PyLearnResult& r) { return r.poses; }, "object poses in the experience")
+      .def_property_readonly(
+          "boundaries", [](const PyLearnResult& r) { return r.boundaries; },
+          "poses with a classification boundary")
+      .def_property_readonly(
+          "rows", [](const PyLearnResult& r) { return r.rows; }, "experiences of the grasp and arm")
+      .def_property_readonly(
+          "evaluation",
+          [](const PyLearnResult& r) {
+            py::dict d;
+            const LearnEvaluation& e = r.evaluation;
+            d["training_accuracy"] = e.trainingAccuracy;
+            d["training_accuracy_executed"] = e.executedTrainingAccuracy;
+            if (r.evaluated) {
+              d["holdout_accuracy"] = e.holdoutAccuracy;
+              d["holdout_accuracy_executed"] = e.executedHoldoutAccuracy;
+              py::dict lpo;
+              lpo["poses"] = e.leaveOutPoses;
+              lpo["mean_landmark_error_m"] = e.leaveOutMeanError;
+              lpo["mean_iou"] = e.leaveOutMeanIou;
+              d["leave_pose_out"] = lpo;
+            }
+            return d;
+          },
+          "accuracies (the keys of `arplace learn --json`); hold-out and leave-pose-out with evaluate=True")
+      .def_property_readonly(
+          "timings",
+          [](const PyLearnResult& r) {
+            py::dict d;
+            for (const StepTiming& t : r.timings) d[py::str(t.step)] = t.seconds;
+            return d;
+          },
+          "[s] per step (3.3-3.5)");
   m.def("learn", &learn, py::arg("store"), py::arg("grasp"), py::arg("arm") = "right", py::kw_only(),
         py::arg("robot") = "b21r", py::arg("energy") = 0.95, py::arg("seed") = 1, py::arg("jobs") = 1,
         py::arg("evaluate") = true, py::arg("orientation_free") = py::none(),
-        "Learns a Generalized Success Model from an experience store (SQLite, .csv or .csv.gz): `arplace learn`. "
+        "Learns a Generalized Success Model from an experience store (SQLite, .csv or .csv.gz): `arplace "
+        "learn`. "
         "orientation_free: features {dx_obj} only (default: for the top grasp). Releases the GIL.");
 
   m.def("gather", &gatherPy, py::arg("config"), py::arg("store"), py::kw_only(), py::arg("jobs") = 1,
         py::arg("limit") = 0, py::arg("shard") = py::none(), py::arg("progress") = py::none(),
         py::arg("progress_interval") = 0.5,
-        "Runs a gathering configuration (configs/gather_*.yaml) into an SQLite experience store: `arplace gather`. "
+        "Runs a gathering configuration (configs/gather_*.yaml) into an SQLite experience store: `arplace "
+        "gather`. "
         "progress(dict(done, total, elapsed_s, rate_per_s, eta_s)) is called at most every progress_interval "
         "seconds; Ctrl-C or an exception from progress stops it after committing the rows finished (a second "
         "call resumes). Returns the summary (the keys of `arplace gather --json`). Releases the GIL.");
 
-  py::class_<PyCapabilityMap>(m, "CapabilityMap",
-                              "An arm's capability map (3.2.2): reachability per voxel around the base, approach "
-                              "direction and roll (`arplace capmap`).")
-      .def_property_readonly("header", [](const PyCapabilityMap& c) { return fromJson(io::capabilityMapHeaderJson(c.map)); },
-                             "`capmap info --json`: robot, arm, voxel_size [m], origin, dims, directions, rolls, ...")
+  py::class_<PyCapabilityMap>(
+      m, "CapabilityMap",
+      "An arm's capability map (3.2.2): reachability per voxel around the base, approach "
+      "direction and roll (`arplace capmap`).")
+      .def_property_readonly(
+          "header", [](const PyCapabilityMap& c) { return fromJson(io::capabilityMapHeaderJson(c.map)); },
+          "`capmap info --json`: robot, arm, voxel_size [m], origin, dims, directions, rolls, ...")
       .def(
           "query",
           [](const PyCapabilityMap& c, py::handle tool, py::handle approach, double roll, py::handle base) {
@@ -904,20 +976,24 @@ PYBIND11_MODULE(_arplace, m) {
             return fromJson(io::capabilityAnswerJson(queryCapability(c.map, t, a, roll, b)));
           },
           py::arg("tool"), py::arg("approach"), py::arg("roll") = 0.0, py::arg("base") = py::none(),
-          "Is the tool at `tool` (x, y, z) [m] approaching along `approach` with `roll` [rad] reachable, from a "
+          "Is the tool at `tool` (x, y, z) [m] approaching along `approach` with `roll` [rad] reachable, "
+          "from a "
           "base at `base` (dx, dy, yaw) in the tool's frame (None: `tool` is in the base frame)? The keys of "
           "`capmap query --json`: tool_in_base, reachable, nearest, score, index.")
-      .def("reachability_index",
-           [](const PyCapabilityMap& c) {
-             const CapabilityMapHeader& h = c.map.header();
-             py::array_t<float> a({static_cast<py::ssize_t>(h.dims[2]), static_cast<py::ssize_t>(h.dims[1]),
-                                   static_cast<py::ssize_t>(h.dims[0])});
-             float* out = a.mutable_data();
-             for (long v = 0; v < static_cast<long>(h.voxelCount()); ++v) out[v] = static_cast<float>(c.map.reachabilityIndex(v));
-             return a;
-           },
-           "the fraction of reachable samples of each voxel, float32 (nz, ny, nx): [iz, iy, ix] is the voxel whose "
-           "centre is origin + (ix + 0.5, iy + 0.5, iz + 0.5) * voxel_size in the base frame")
+      .def(
+          "reachability_index",
+          [](const PyCapabilityMap& c) {
+            const CapabilityMapHeader& h = c.map.header();
+            py::array_t<float> a({static_cast<py::ssize_t>(h.dims[2]), static_cast<py::ssize_t>(h.dims[1]),
+                                  static_cast<py::ssize_t>(h.dims[0])});
+            float* out = a.mutable_data();
+            for (long v = 0; v < static_cast<long>(h.voxelCount()); ++v)
+              out[v] = static_cast<float>(c.map.reachabilityIndex(v));
+            return a;
+          },
+          "the fraction of reachable samples of each voxel, float32 (nz, ny, nx): [iz, iy, ix] is the voxel "
+          "whose "
+          "centre is origin + (ix + 0.5, iy + 0.5, iz + 0.5) * voxel_size in the base frame")
       .def(
           "save",
           [](const PyCapabilityMap& c, const std::string& path) {
@@ -933,96 +1009,129 @@ PYBIND11_MODULE(_arplace, m) {
       },
       py::arg("path"), "Reads a capability map file. Raises ModelError naming the file and field.");
   const CapabilityMapOptions defaults;
-  m.def("build_capability_map", &buildCapabilityMapPy, py::arg("robot"), py::arg("arm") = "right", py::kw_only(),
-        py::arg("voxel") = defaults.voxelSize, py::arg("directions") = defaults.directions,
+  m.def("build_capability_map", &buildCapabilityMapPy, py::arg("robot"), py::arg("arm") = "right",
+        py::kw_only(), py::arg("voxel") = defaults.voxelSize, py::arg("directions") = defaults.directions,
         py::arg("rolls") = defaults.rolls, py::arg("jobs") = 1, py::arg("seed") = defaults.seed,
         py::arg("restarts") = defaults.restarts, py::arg("progress") = py::none(),
         "Builds an arm's capability map by numerical IK (KDL; `arplace capmap build`): voxel [m], approach "
         "directions per voxel, rolls per direction. progress(done, total) after each (direction, roll) unit; "
         "Ctrl-C stops the build once the running units are done. Releases the GIL.");
 
-  py::class_<PyEpisodeRunner>(m, "EpisodeRunner",
-                              "The episode runner of a gathering configuration (configs/gather_*.yaml: robot, runner "
-                              "mujoco | analytic, grasp, arm, object): one navigate-reach-grasp-lift episode per run().")
+  py::class_<PyEpisodeRunner>(
+      m, "EpisodeRunner",
+      "The episode runner of a gathering configuration (configs/gather_*.yaml: robot, runner "
+      "mujoco | analytic, grasp, arm, object): one navigate-reach-grasp-lift episode per run().")
       .def(py::init<const std::string&>(), py::arg("config"))
-      .def("run", &PyEpisodeRunner::run, py::arg("obj_dx"), py::arg("obj_dpsi"), py::arg("rob_dx"), py::arg("rob_dy"),
-           py::arg("rob_dpsi") = 0.0, py::arg("seed") = 0,
-           "One episode in the relative feature space (docs/design.md §2): the object at obj_dx [m] from the edge "
-           "turned by obj_dpsi [rad], the base commanded to (rob_dx, rob_dy) [m] with yaw rob_dpsi [rad], the "
-           "episode's random stream `seed` (a stored row's sim_seed). Returns outcome (success | failure | "
-           "unreachable), reason and duration_s (simulated). Releases the GIL.")
-      .def_property_readonly("task", &PyEpisodeRunner::task, "grasp, object, arm and runner of the configuration");
+      .def(
+          "run", &PyEpisodeRunner::run, py::arg("obj_dx"), py::arg("obj_dpsi"), py::arg("rob_dx"),
+          py::arg("rob_dy"), py::arg("rob_dpsi") = 0.0, py::arg("seed") = 0,
+          "One episode in the relative feature space (docs/design.md §2): the object at obj_dx [m] from the "
+          "edge "
+          "turned by obj_dpsi [rad], the base commanded to (rob_dx, rob_dy) [m] with yaw rob_dpsi [rad], the "
+          "episode's random stream `seed` (a stored row's sim_seed). Returns outcome (success | failure | "
+          "unreachable), reason and duration_s (simulated). Releases the GIL.")
+      .def_property_readonly("task", &PyEpisodeRunner::task,
+                             "grasp, object, arm and runner of the configuration");
 
   m.def("evaluate", &evaluatePy, py::arg("config"), py::arg("out"), py::kw_only(), py::arg("jobs") = 1,
         py::arg("studies") = py::none(), py::arg("progress") = py::none(),
-        "Runs an evaluation config (evaluation/*.yaml) in the simulator and writes report.md, summary.json and the "
-        "pictures into `out`: `arplace evaluate`. Returns summary.json. progress(study, done, total) after each "
+        "Runs an evaluation config (evaluation/*.yaml) in the simulator and writes report.md, summary.json "
+        "and the "
+        "pictures into `out`: `arplace evaluate`. Returns summary.json. progress(study, done, total) after "
+        "each "
         "work unit; Ctrl-C stops it cleanly (nothing is written). Releases the GIL.");
 
   py::class_<PyCatalog>(m, "Catalog", "The models a scene's objects are grasped with (models/catalog.yaml).")
       .def_static("from_dict", &catalogFromDict, py::arg("catalog"), py::arg("path") = py::none(),
-                  "A catalog from the fields of catalog.yaml (robot_radius, types, grasps), checked by the same code; "
+                  "A catalog from the fields of catalog.yaml (robot_radius, types, grasps), checked by the "
+                  "same code; "
                   "a grasp's arm may name a model file (relative to `path`'s directory) or be a Model.")
       .def_property_readonly("directory", [](const PyCatalog& c) { return c.directory.string(); })
-      .def_property_readonly("robot_radius", [](const PyCatalog& c) { return c.catalog.robotRadius; }, "[m]")
-      .def_property_readonly("types", [](const PyCatalog& c) { return c.catalog.typeGrasps; },
-                             "object type -> its grasps");
+      .def_property_readonly(
+          "robot_radius", [](const PyCatalog& c) { return c.catalog.robotRadius; }, "[m]")
+      .def_property_readonly(
+          "types", [](const PyCatalog& c) { return c.catalog.typeGrasps; }, "object type -> its grasps");
   m.def(
       "load_catalog",
       [](const std::string& directory) {
         py::gil_scoped_release release;
         return PyCatalog{io::loadCatalog(directory), directory};
       },
-      py::arg("directory"), "Loads DIR/catalog.yaml and its models. Raises InvalidInput, ModelError (a model file).");
+      py::arg("directory"),
+      "Loads DIR/catalog.yaml and its models. Raises InvalidInput, ModelError (a model file).");
 
-  py::class_<PyQueryResult>(m, "QueryResult", "The answer of query(): grids as read-only numpy views, the report.")
-      .def_property_readonly("grid", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.probability, self); },
-                             "final probability of success per cell, float32 (height, width), row 0 at the grid "
-                             "origin (the --grid layout): obstacles and repeller applied")
-      .def_property_readonly("basic", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.basic, self); },
-                             "p_S (or p12 for two objects) before obstacles and repeller")
-      .def_property_readonly("occupancy", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.occupancy, self); },
-                             "p_O, the probability that the robot at a cell overlaps an obstacle")
-      .def_property_readonly("utility", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.utility, self); },
-                             "eq. 6.1 per cell [s], -inf where p = 0 or unreachable (None without utility)")
-      .def_property_readonly("travel_time",
-                             [](py::object self) { return view(self.cast<PyQueryResult&>().answer.travelSeconds, self); },
-                             "travel time to each cell with the yaw its grasp needs [s], +inf unreachable")
-      .def_property_readonly("layers",
-                             [](py::object self) {
-                               py::dict d;
-                               for (const Layer& l : self.cast<PyQueryResult&>().answer.layers) d[py::str(l.name)] = view(l.grid, self);
-                               return d;
-                             },
-                             "with query(layers=True): every intermediate grid by name (per edge, arm and type, "
-                             "merged, unoccupied, repeller, combined), pipeline order")
-      .def_property_readonly("report", [](PyQueryResult& r) { return reportOf(r); },
-                             "the whole report: the JSON of `arplace query --json` as Python objects")
-      .def_property_readonly("best", [](PyQueryResult& r) { return py::object(reportOf(r)["best"]); },
-                             "the best place: x, y [m], yaw [rad] in the world frame, p, utility [s], arm, edge, "
-                             "grasp, table, type, travel_s, energy_j (query JSON's `best`)")
+  py::class_<PyQueryResult>(m, "QueryResult",
+                            "The answer of query(): grids as read-only numpy views, the report.")
+      .def_property_readonly(
+          "grid", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.probability, self); },
+          "final probability of success per cell, float32 (height, width), row 0 at the grid "
+          "origin (the --grid layout): obstacles and repeller applied")
+      .def_property_readonly(
+          "basic", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.basic, self); },
+          "p_S (or p12 for two objects) before obstacles and repeller")
+      .def_property_readonly(
+          "occupancy",
+          [](py::object self) { return view(self.cast<PyQueryResult&>().answer.occupancy, self); },
+          "p_O, the probability that the robot at a cell overlaps an obstacle")
+      .def_property_readonly(
+          "utility", [](py::object self) { return view(self.cast<PyQueryResult&>().answer.utility, self); },
+          "eq. 6.1 per cell [s], -inf where p = 0 or unreachable (None without utility)")
+      .def_property_readonly(
+          "travel_time",
+          [](py::object self) { return view(self.cast<PyQueryResult&>().answer.travelSeconds, self); },
+          "travel time to each cell with the yaw its grasp needs [s], +inf unreachable")
+      .def_property_readonly(
+          "layers",
+          [](py::object self) {
+            py::dict d;
+            for (const Layer& l : self.cast<PyQueryResult&>().answer.layers)
+              d[py::str(l.name)] = view(l.grid, self);
+            return d;
+          },
+          "with query(layers=True): every intermediate grid by name (per edge, arm and type, "
+          "merged, unoccupied, repeller, combined), pipeline order")
+      .def_property_readonly(
+          "report", [](PyQueryResult& r) { return reportOf(r); },
+          "the whole report: the JSON of `arplace query --json` as Python objects")
+      .def_property_readonly(
+          "best", [](PyQueryResult& r) { return py::object(reportOf(r)["best"]); },
+          "the best place: x, y [m], yaw [rad] in the world frame, p, utility [s], arm, edge, "
+          "grasp, table, type, travel_s, energy_j (query JSON's `best`)")
       .def_property_readonly("p_max", [](const PyQueryResult& r) { return r.answer.report.pMax; })
-      .def_property_readonly("diagnosis", [](const PyQueryResult& r) { return r.answer.report.diagnosis; },
-                             "ok | reperceive_object | relocalize | task_difficult")
-      .def_property_readonly("timings", [](const PyQueryResult& r) { return r.answer.report.timingMs; },
-                             "[ms] per stage, and overall (the report's timing_ms)")
-      .def_property_readonly("plans", [](PyQueryResult& r) {
-        const auto rep = py::reinterpret_borrow<py::dict>(reportOf(r));
-        return rep.contains("plans") ? py::object(rep["plans"]) : py::none();
-      }, "with query(objects=[a, b], plans=True): plans A-E (Fig. 7.15)")
-      .def_property_readonly("geometry", [](const PyQueryResult& r) { return geometryDict(r.answer.probability.geometry()); },
-                             "origin (x, y) [m], resolution [m], width, height of the grids")
-      .def_property_readonly("origin", [](const PyQueryResult& r) {
-        const GridGeometry& g = r.answer.probability.geometry();
-        return py::make_tuple(g.origin.x(), g.origin.y());
-      }, "world (x, y) [m] of the outer corner of cell (0, 0)")
-      .def_property_readonly("resolution", [](const PyQueryResult& r) { return r.answer.probability.geometry().resolution; },
-                             "cell size [m]")
-      .def_property_readonly("extent", [](const PyQueryResult& r) {
-        const GridGeometry& g = r.answer.probability.geometry();
-        const Vector2 hi = g.upperCorner();
-        return py::make_tuple(g.origin.x(), hi.x(), g.origin.y(), hi.y());
-      }, "(x_min, x_max, y_min, y_max) [m], for matplotlib's imshow(origin='lower', extent=...)");
+      .def_property_readonly(
+          "diagnosis", [](const PyQueryResult& r) { return r.answer.report.diagnosis; },
+          "ok | reperceive_object | relocalize | task_difficult")
+      .def_property_readonly(
+          "timings", [](const PyQueryResult& r) { return r.answer.report.timingMs; },
+          "[ms] per stage, and overall (the report's timing_ms)")
+      .def_property_readonly(
+          "plans",
+          [](PyQueryResult& r) {
+            const auto rep = py::reinterpret_borrow<py::dict>(reportOf(r));
+            return rep.contains("plans") ? py::object(rep["plans"]) : py::none();
+          },
+          "with query(objects=[a, b], plans=True): plans A-E (Fig. 7.15)")
+      .def_property_readonly(
+          "geometry", [](const PyQueryResult& r) { return geometryDict(r.answer.probability.geometry()); },
+          "origin (x, y) [m], resolution [m], width, height of the grids")
+      .def_property_readonly(
+          "origin",
+          [](const PyQueryResult& r) {
+            const GridGeometry& g = r.answer.probability.geometry();
+            return py::make_tuple(g.origin.x(), g.origin.y());
+          },
+          "world (x, y) [m] of the outer corner of cell (0, 0)")
+      .def_property_readonly(
+          "resolution", [](const PyQueryResult& r) { return r.answer.probability.geometry().resolution; },
+          "cell size [m]")
+      .def_property_readonly(
+          "extent",
+          [](const PyQueryResult& r) {
+            const GridGeometry& g = r.answer.probability.geometry();
+            const Vector2 hi = g.upperCorner();
+            return py::make_tuple(g.origin.x(), hi.x(), g.origin.y(), hi.y());
+          },
+          "(x_min, x_max, y_min, y_max) [m], for matplotlib's imshow(origin='lower', extent=...)");
 
   m.def("query", &query, py::arg("scene"), py::arg("object") = py::none(), py::arg("objects") = py::none(),
         py::arg("catalog") = nullptr, py::kw_only(), py::arg("diagnose") = true, py::arg("layers") = false,
@@ -1030,47 +1139,58 @@ PYBIND11_MODULE(_arplace, m) {
         "The ARPlace of one object (object=NAME) or the two-object place (objects=[A, B]): `arplace query`. "
         "The catalog defaults to the scene's models directory. Releases the GIL.");
 
-  py::class_<PyTravelTime>(m, "TravelTime",
-                           "The robot's travel time from its mean pose to every cell and heading (8 headings, "
-                           "the 5 cm lattice of 6.2.3): Dijkstra over the passability mask of the scene.")
+  py::class_<PyTravelTime>(
+      m, "TravelTime",
+      "The robot's travel time from its mean pose to every cell and heading (8 headings, "
+      "the 5 cm lattice of 6.2.3): Dijkstra over the passability mask of the scene.")
       .def(
           "seconds",
           [](const PyTravelTime& t, std::optional<double> yaw) {
             const Grid g = yaw ? t.field.timeGrid(*yaw) : [&] {
               Grid any(t.field.geometry(), 0.0f);
               for (int iy = 0; iy < any.height(); ++iy)
-                for (int ix = 0; ix < any.width(); ++ix) any.at(ix, iy) = static_cast<float>(t.field.costAnyYaw(ix, iy).seconds);
+                for (int ix = 0; ix < any.width(); ++ix)
+                  any.at(ix, iy) = static_cast<float>(t.field.costAnyYaw(ix, iy).seconds);
               return any;
             }();
             return toArray(cellsOf(g));
           },
           py::arg("yaw") = py::none(),
-          "time [s] to each cell ending with world yaw `yaw` [rad] (None: any final yaw), +inf where unreachable; "
+          "time [s] to each cell ending with world yaw `yaw` [rad] (None: any final yaw), +inf where "
+          "unreachable; "
           "float32 (height, width)")
       .def(
           "cost_to",
           [](const PyTravelTime& t, double x, double y, std::optional<double> yaw) {
-            const std::optional<Index2> cell =
-                std::isfinite(x) && std::isfinite(y) ? t.field.geometry().cellOf(Vector2(x, y)) : std::nullopt;
+            const std::optional<Index2> cell = std::isfinite(x) && std::isfinite(y)
+                                                   ? t.field.geometry().cellOf(Vector2(x, y))
+                                                   : std::nullopt;
             if (!cell)
-              throw InvalidInput(kSource, "cost_to", "(" + io::yaml::formatNumber(x) + ", " + io::yaml::formatNumber(y) +
-                                                         ") is outside the grid");
-            if (yaw && !std::isfinite(*yaw)) throw InvalidInput(kSource, "cost_to", "yaw must be finite or None");
-            return costDict(yaw ? t.field.costTo(Vector2(x, y), *yaw) : t.field.costAnyYaw(cell->x(), cell->y()));
+              throw InvalidInput(kSource, "cost_to",
+                                 "(" + io::yaml::formatNumber(x) + ", " + io::yaml::formatNumber(y) +
+                                     ") is outside the grid");
+            if (yaw && !std::isfinite(*yaw))
+              throw InvalidInput(kSource, "cost_to", "yaw must be finite or None");
+            return costDict(yaw ? t.field.costTo(Vector2(x, y), *yaw)
+                                : t.field.costAnyYaw(cell->x(), cell->y()));
           },
           py::arg("x"), py::arg("y"), py::arg("yaw") = py::none(),
-          "the drive to world (x, y) [m] ending with yaw [rad] (None: any): reachable, seconds, metres, radians")
-      .def_property_readonly("geometry", [](const PyTravelTime& t) { return geometryDict(t.field.geometry()); });
+          "the drive to world (x, y) [m] ending with yaw [rad] (None: any): reachable, seconds, metres, "
+          "radians")
+      .def_property_readonly("geometry",
+                             [](const PyTravelTime& t) { return geometryDict(t.field.geometry()); });
 
   m.def("travel_time", &travelTime, py::arg("scene"), py::arg("catalog") = nullptr, py::kw_only(),
         py::arg("speed") = MotionModel{}.forwardSpeed, py::arg("turn_speed") = MotionModel{}.turnLeftSpeed,
-        "The travel time from the scene's robot pose over the scene's grid (`arplace traveltime`): speed forward "
+        "The travel time from the scene's robot pose over the scene's grid (`arplace traveltime`): speed "
+        "forward "
         "and backward [m/s], turn_speed [rad/s]; the robot radius of the catalog (default: the scene's "
         "models/catalog.yaml). Releases the GIL.");
 
-  py::class_<PySession>(m, "Session",
-                        "A belief updated incrementally (least commitment, ch. 7): only what an update touches is "
-                        "recomputed. Safe to share between threads (calls are serialised).")
+  py::class_<PySession>(
+      m, "Session",
+      "A belief updated incrementally (least commitment, ch. 7): only what an update touches is "
+      "recomputed. Safe to share between threads (calls are serialised).")
       .def(py::init<const PyScene&, const PyCatalog*, std::optional<std::vector<std::string>>,
                     std::optional<std::vector<std::string>>, bool>(),
            py::arg("scene"), py::arg("catalog") = nullptr, py::kw_only(), py::arg("places") = py::none(),

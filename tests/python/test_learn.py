@@ -28,9 +28,10 @@ def test_the_learned_model_is_the_command_lines(top, root, cli, tmp_path):
 
 def test_a_catalog_of_models_in_memory_answers_as_the_files_do(top, root, kitchen_path, catalog):
     shipped = arplace.load_model(str(root / "models" / "top_right.gsm.json"))
-    mine = arplace.Catalog.from_dict({"robot_radius": 0.25, "types": {"cup": ["side"], "glass": ["top"]},
-                                      "grasps": {"side": {"right": "side_right.gsm.json"}, "top": {"right": shipped}}},
-                                     path=str(root / "models" / "catalog.yaml"))
+    fields = {"robot_radius": 0.25, "types": {"cup": ["side"], "glass": ["top"]},
+              "grasps": {"side": {"right": "side_right.gsm.json"}, "top": {"right": shipped}}}
+    mine = arplace.Catalog.from_dict(fields, path=str(root / "models" / "catalog.yaml"))
+    assert fields["grasps"]["top"]["right"] is shipped  # the caller's dict is not changed
     assert mine.types == {"cup": ["side"], "glass": ["top"]}
     scene = arplace.load_scene(kitchen_path)
     a = arplace.query(scene, "obj2", catalog=mine, diagnose=False)

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <functional>
 #include <string>
-#include <utility>
 #include <string_view>
+#include <utility>
 
 namespace arplace::io {
 
