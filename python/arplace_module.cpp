@@ -196,6 +196,15 @@ T castField(py::handle v, const std::string& field, const char* expected) {
   }
 }
 
+// The items of a list or tuple (not of a string or a dict).
+std::vector<py::handle> sequence(py::handle v, const std::string& field) {
+  if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v))
+    throw InvalidInput(kSource, field, "expected a list, got " + py::repr(v).cast<std::string>());
+  std::vector<py::handle> items;
+  for (py::handle item : v) items.push_back(item);
+  return items;
+}
+
 std::vector<std::vector<double>> matrixRows(py::handle v, const std::string& field) {
   return castField<std::vector<std::vector<double>>>(v, field, "a matrix (a list of rows of numbers)");
 }
@@ -650,54 +659,17 @@ class PySession {
   }
 
   // Every change is made to a copy of the belief, then applied at once (Session::applyScene): a
-  // bad field changes nothing.
+  // bad field changes nothing. The session stays locked from the copy to the change, so that
+  // updates from several threads are not lost (the mutex is only ever waited for without the GIL).
   void update(const py::kwargs& changes) {
-    Scene next = locked([&] { return session_->scene(); });
-    for (const auto& [k, v] : changes) {
-      const std::string key = k.cast<std::string>();
-      if (key == "robot_pose") {
-        next.robot.pose = poseFrom(v, key);
-      } else if (key == "robot_covariance") {
-        next.robot.covariance = covarianceFrom(v, key, true);
-      } else if (key == "objects") {
-        for (const auto& [name, fields] : castField<py::dict>(v, key, "a dict"))
-          updateObject(next, name.cast<std::string>(), castField<py::dict>(fields, key, "a dict"));
-      } else if (key == "add_obstacles") {
-        for (py::handle o : castField<py::list>(v, key, "a list"))
-          next.obstacles.push_back(obstacleFrom(castField<py::dict>(o, key, "a dict")));
-      } else if (key == "remove_obstacles") {
-        for (py::handle o : castField<py::list>(v, key, "a list")) {
-          const std::string name = castField<std::string>(o, key, "a name");
-          const auto it = std::find_if(next.obstacles.begin(), next.obstacles.end(),
-                                       [&](const Obstacle& x) { return x.name == name; });
-          if (it == next.obstacles.end())
-            throw InvalidInput(kSource, "remove_obstacles", "no obstacle named '" + name + "'");
-          next.obstacles.erase(it);
-        }
-      } else if (key == "move_obstacles") {
-        for (const auto& [name, pose] : castField<py::dict>(v, key, "a dict")) {
-          Obstacle* o = findNamed(next.obstacles, name.cast<std::string>());
-          if (o == nullptr)
-            throw InvalidInput(kSource, "move_obstacles",
-                               "no obstacle named '" + name.cast<std::string>() + "'");
-          o->pose = poseFrom(pose, "move_obstacles." + o->name);
-        }
-      } else if (key == "failures") {
-        for (py::handle f : castField<py::list>(v, key, "a list")) next.failures.push_back(pointFrom(f, key));
-      } else if (key == "clear_failures") {
-        if (castField<bool>(v, key, "True or False")) next.failures.clear();
-      } else if (key == "scene") {
-        next = castField<const PyScene&>(v, key, "an arplace.Scene").scene;
-      } else {
-        throw InvalidInput(kSource, key,
-                           "unknown update; known: robot_pose, robot_covariance, objects, add_obstacles, "
-                           "remove_obstacles, move_obstacles, failures, clear_failures, scene");
-      }
+    py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    Scene next = session_->scene();
+    {
+      py::gil_scoped_acquire gil;
+      applyChanges(next, changes);
     }
-    locked([&] {
-      session_->applyScene(next);
-      return 0;
-    });
+    session_->applyScene(next);
   }
 
   py::object result() {
@@ -730,6 +702,50 @@ class PySession {
   }
 
  private:
+  static void applyChanges(Scene& next, const py::kwargs& changes) {
+    for (const auto& [k, v] : changes) {
+      const std::string key = k.cast<std::string>();
+      if (key == "robot_pose") {
+        next.robot.pose = poseFrom(v, key);
+      } else if (key == "robot_covariance") {
+        next.robot.covariance = covarianceFrom(v, key, true);
+      } else if (key == "objects") {
+        for (const auto& [name, fields] : castField<py::dict>(v, key, "a dict"))
+          updateObject(next, castField<std::string>(name, key, "object names"),
+                       castField<py::dict>(fields, key, "a dict"));
+      } else if (key == "add_obstacles") {
+        for (py::handle o : sequence(v, key))
+          next.obstacles.push_back(obstacleFrom(castField<py::dict>(o, key, "a dict")));
+      } else if (key == "remove_obstacles") {
+        for (py::handle o : sequence(v, key)) {
+          const std::string name = castField<std::string>(o, key, "a name");
+          const auto it = std::find_if(next.obstacles.begin(), next.obstacles.end(),
+                                       [&](const Obstacle& x) { return x.name == name; });
+          if (it == next.obstacles.end())
+            throw InvalidInput(kSource, "remove_obstacles", "no obstacle named '" + name + "'");
+          next.obstacles.erase(it);
+        }
+      } else if (key == "move_obstacles") {
+        for (const auto& [name, pose] : castField<py::dict>(v, key, "a dict")) {
+          const std::string n = castField<std::string>(name, key, "obstacle names");
+          Obstacle* o = findNamed(next.obstacles, n);
+          if (o == nullptr) throw InvalidInput(kSource, "move_obstacles", "no obstacle named '" + n + "'");
+          o->pose = poseFrom(pose, "move_obstacles." + o->name);
+        }
+      } else if (key == "failures") {
+        for (py::handle f : sequence(v, key)) next.failures.push_back(pointFrom(f, key));
+      } else if (key == "clear_failures") {
+        if (castField<bool>(v, key, "True or False")) next.failures.clear();
+      } else if (key == "scene") {
+        next = castField<const PyScene&>(v, key, "an arplace.Scene").scene;
+      } else {
+        throw InvalidInput(kSource, key,
+                           "unknown update; known: robot_pose, robot_covariance, objects, add_obstacles, "
+                           "remove_obstacles, move_obstacles, failures, clear_failures, scene");
+      }
+    }
+  }
+
   void requirePair(const std::optional<std::string>& object) const {
     if (!object && session_->pairObjects().empty())
       throw InvalidInput(kSource, "object", "the session has no pair: name an object");
@@ -739,7 +755,7 @@ class PySession {
     SceneObject* o = findNamed(next.objects, name);
     if (o == nullptr) throw InvalidInput(kSource, "objects", "no object named '" + name + "'");
     for (const auto& [k, v] : fields) {
-      const std::string key = k.cast<std::string>();
+      const std::string key = castField<std::string>(k, "objects." + name, "field names");
       const std::string field = "objects." + name + "." + key;
       if (key == "position") {
         o->position = pointFrom(v, field);
@@ -762,7 +778,7 @@ class PySession {
   static Obstacle obstacleFrom(const py::dict& d) {
     Obstacle o;
     for (const auto& [k, v] : d) {
-      const std::string key = k.cast<std::string>();
+      const std::string key = castField<std::string>(k, "add_obstacles", "field names");
       if (key == "name")
         o.name = castField<std::string>(v, "add_obstacles.name", "a name");
       else if (key == "pose")

@@ -75,6 +75,10 @@ def test_a_bad_update_changes_nothing(kitchen_path, catalog):
         session.update(robot_covariance=np.zeros((1000, 1000)))
     with pytest.raises(arplace.InvalidInput, match="unknown update"):
         session.update(teleport=True)
+    with pytest.raises(arplace.InvalidInput, match="object names"):
+        session.update(objects={1: {"position": (1, 1)}})
+    with pytest.raises(arplace.InvalidInput, match="failures"):
+        session.update(failures="here")
     assert session.scene.to_yaml() == before
     assert session.result()["recomputed"]["object_arplaces"] == 2  # the first result, nothing else
 
@@ -119,3 +123,26 @@ def test_one_session_shared_by_threads(kitchen_path, catalog):
     for t in threads:
         t.join(timeout=120)
     assert not errors
+
+
+def test_updates_from_several_threads_are_not_lost(kitchen_path, catalog):
+    # Each update copies the belief and applies the copy: with the session locked in between, no
+    # thread's change is overwritten by another's copy.
+    session = arplace.Session(arplace.load_scene(kitchen_path), catalog, places=[])
+    errors = []
+
+    def work(k):
+        try:
+            for i in range(10):
+                session.update(add_obstacles=[{"name": f"box{k}_{i}", "pose": (0.9 + 0.1 * i, 0.2 + 0.3 * k, 0.0),
+                                               "length": 0.05, "width": 0.05}])
+        except Exception as e:
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=120)
+    assert not errors
+    assert session.scene.to_yaml().count("name: box") == 30
