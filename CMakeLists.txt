@@ -56,8 +56,13 @@ find_package(yaml-cpp REQUIRED CONFIG)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
+# urdfdom (URDF robot descriptions, docs/design.md §9) has a CMake config without imported
+# targets: its libraries and include directories.
+find_package(urdfdom CONFIG REQUIRED)
 arplace_add_module(io)
-target_link_libraries(arplace_io PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ZLIB::ZLIB PNG::PNG)
+target_link_libraries(arplace_io PUBLIC yaml-cpp PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ZLIB::ZLIB PNG::PNG
+                      ${urdfdom_LIBRARIES})
+target_include_directories(arplace_io PRIVATE ${urdfdom_INCLUDE_DIRS})
 
 # render: pictures (Cairo PNG).
 find_package(PkgConfig REQUIRED)

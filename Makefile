@@ -21,7 +21,7 @@ SANITIZE_CXXFLAGS ?= -O1 -gline-tables-only
 # Debian 12 packages the build, tests and demo need (README: "Dependencies").
 DEB_PACKAGES := build-essential cmake ninja-build pkg-config \
   libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libcairo2-dev \
-  libsqlite3-dev zlib1g-dev libpng-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
+  libsqlite3-dev zlib1g-dev libpng-dev liburdfdom-dev libsvm-dev libmujoco-dev libqhull-dev liborocos-kdl-dev openmpi-bin \
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev libboost-dev \
   pybind11-dev python3-dev python3-numpy python3-pytest python3-yaml python3-matplotlib
 

@@ -24,3 +24,7 @@ arplace_target_flags(arplace_make_synthetic_models)
 add_executable(arplace_make_office_map ${PROJECT_SOURCE_DIR}/tools/make_office_map.cpp)
 target_link_libraries(arplace_make_office_map PRIVATE arplace::arplace arplace::io arplace_test_support)
 arplace_target_flags(arplace_make_office_map)
+# Regenerates robots/b21r.urdf from robots/b21r.yaml (io::robotToUrdf).
+add_executable(arplace_make_b21r_urdf ${PROJECT_SOURCE_DIR}/tools/make_b21r_urdf.cpp)
+target_link_libraries(arplace_make_b21r_urdf PRIVATE arplace::arplace arplace::io)
+arplace_target_flags(arplace_make_b21r_urdf)
