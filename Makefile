@@ -118,6 +118,7 @@ install: build
 bench: build
 	./$(BUILD)/apps/arplace bench
 	./$(BUILD)/bench/arplace_bench --benchmark_min_time=0.2
+	PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/python_overhead.py $(BUILD) 3
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD) demo_out
