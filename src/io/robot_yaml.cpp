@@ -3,7 +3,9 @@
 #include "arplace/base/error.hpp"
 #include "arplace/io/atomic_file.hpp"
 #include "arplace/io/strict_yaml.hpp"
+#include "arplace/robot/chain.hpp"
 
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -158,5 +160,29 @@ RobotDescription parseRobot(std::string_view yaml, std::string_view source) {
 }
 
 RobotDescription loadRobot(const std::filesystem::path& path) { return parseRobot(readFile(path), path.string()); }
+
+std::string robotInfoJson(const RobotDescription& robot) {
+  nlohmann::json arms = nlohmann::json::array();
+  for (const ArmDescription& arm : robot.arms) {
+    const KinematicChain chain = chainFromDh(arm);
+    nlohmann::json names = nlohmann::json::array(), limits = nlohmann::json::array();
+    for (const ChainJoint& j : chain.joints) {
+      names.push_back(j.name);
+      limits.push_back(j.continuous ? nlohmann::json(nullptr) : nlohmann::json::array({j.lower, j.upper}));
+    }
+    arms.push_back({{"name", arm.name},
+                    {"side", std::string(toString(arm.side))},
+                    {"tip_link", chain.tipLink},
+                    {"dof", chain.joints.size()},
+                    {"joints", names},
+                    {"limits", limits},
+                    {"reach", chainReach(chain)}});
+  }
+  const nlohmann::json j = {{"name", robot.name},
+                            {"base_link", "base_link"},
+                            {"base", {{"radius", robot.baseRadius}, {"height", robot.baseHeight}}},
+                            {"arms", arms}};
+  return j.dump(2) + "\n";
+}
 
 }  // namespace arplace::io

@@ -2,6 +2,9 @@
 
 #include "arplace/base/error.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace arplace {
 
 Eigen::Isometry3d forwardKinematics(const KinematicChain& chain, const Eigen::VectorXd& q) {
@@ -18,6 +21,16 @@ Eigen::Isometry3d forwardKinematics(const KinematicChain& chain, const Eigen::Ve
       t = t * Eigen::Translation3d(v * j.axis);
   }
   return t * chain.tip;
+}
+
+double chainReach(const KinematicChain& chain) {
+  double reach = chain.tip.translation().norm();
+  for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+    const ChainJoint& j = chain.joints[i];
+    if (i > 0) reach += j.origin.translation().norm();
+    if (j.type == JointType::Prismatic) reach += std::max(std::abs(j.lower), std::abs(j.upper));
+  }
+  return reach;
 }
 
 KinematicChain chainFromDh(const ArmDescription& arm) {

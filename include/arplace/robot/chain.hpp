@@ -39,6 +39,11 @@ struct KinematicChain {
 /// @throws PreconditionError if q has the wrong size
 Eigen::Isometry3d forwardKinematics(const KinematicChain& chain, const Eigen::VectorXd& q);
 
+/// An upper bound of the distance from the first joint's frame to the tip over every joint value
+/// [m]: the lengths of the links after the first joint's origin, prismatic joints at the largest
+/// magnitude of their limits (triangle inequality; a joint's travel is not bounded by angles).
+double chainReach(const KinematicChain& chain);
+
 /// A DH arm as a chain from the robot's base frame to its tool frame ("base_link" to
 /// "<arm>_tool"): joint i turns about z of the frame the previous DH row ends in (the mount for
 /// the first), with the arm's limits relative to home; forwardKinematics of both agree.
