@@ -3,6 +3,7 @@
 import copy
 import os
 import pathlib
+import threading
 
 import pytest
 import yaml
@@ -51,3 +52,22 @@ def kitchen(kitchen_dict):
 @pytest.fixture(scope="session")
 def kitchen_path():
     return str(KITCHEN)
+
+
+def run_in_threads(work, count, timeout=120):
+    """Runs work(k) for k in range(count) on as many threads at once; returns what they raised."""
+    errors = []
+
+    def guarded(k):
+        try:
+            work(k)
+        except Exception as e:  # reported to the test
+            errors.append(e)
+
+    threads = [threading.Thread(target=guarded, args=(k,)) for k in range(count)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=timeout)
+    assert not any(t.is_alive() for t in threads), "a thread did not finish"
+    return errors

@@ -4,11 +4,11 @@ import csv
 import gzip
 import math
 import random
-import threading
 
 import pytest
 
 import arplace
+from conftest import run_in_threads
 
 
 @pytest.fixture(scope="module")
@@ -41,11 +41,7 @@ def test_one_runner_shared_by_threads(root, executed):
         for i in range(k, len(executed), 2):
             results[i] = run(runner, executed[i])
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
+    assert not run_in_threads(work, 2)
     assert [results[i]["outcome"] for i in range(len(executed))] == [r["outcome"] for r in executed]
 
 

@@ -2,12 +2,12 @@
 answers as a one-shot query of the same belief, atomic updates, threads."""
 
 import math
-import threading
 
 import numpy as np
 import pytest
 
 import arplace
+from conftest import run_in_threads
 
 
 def test_a_robot_move_recomputes_travel_time_not_the_arplaces(kitchen_path, catalog):
@@ -86,63 +86,38 @@ def test_a_bad_update_changes_nothing(kitchen_path, catalog):
 def test_queries_from_several_threads_equal_the_serial_ones(kitchen_path, catalog):
     scene = arplace.load_scene(kitchen_path)
     serial = {o: arplace.query(scene, o, catalog=catalog, diagnose=False).grid.copy() for o in scene.objects}
-    results, errors = [], []
+    results = []
 
-    def work(name):
-        try:
-            for _ in range(5):
-                results.append((name, arplace.query(scene, name, catalog=catalog, diagnose=False).grid))
-        except Exception as e:  # reported below
-            errors.append(e)
+    def work(k):
+        name = scene.objects[k % 2]
+        for _ in range(5):
+            results.append((name, arplace.query(scene, name, catalog=catalog, diagnose=False).grid))
 
-    threads = [threading.Thread(target=work, args=(scene.objects[k % 2],)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not errors and len(results) == 20
+    assert not run_in_threads(work, 4) and len(results) == 20
     for name, grid in results:
         assert np.array_equal(grid, serial[name])
 
 
 def test_one_session_shared_by_threads(kitchen_path, catalog):
     session = arplace.Session(arplace.load_scene(kitchen_path), catalog)
-    errors = []
 
     def work(k):
-        try:
-            for i in range(10):
-                session.update(robot_pose=(4.0 + 0.05 * ((k + i) % 5), 3.5, -math.pi / 2))
-                assert session.result()["objects"]
-        except Exception as e:
-            errors.append(e)
+        for i in range(10):
+            session.update(robot_pose=(4.0 + 0.05 * ((k + i) % 5), 3.5, -math.pi / 2))
+            assert session.result()["objects"]
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not errors
+    assert not run_in_threads(work, 3)
 
 
 def test_updates_from_several_threads_are_not_lost(kitchen_path, catalog):
     # Each update copies the belief and applies the copy: with the session locked in between, no
     # thread's change is overwritten by another's copy.
     session = arplace.Session(arplace.load_scene(kitchen_path), catalog, places=[])
-    errors = []
 
     def work(k):
-        try:
-            for i in range(10):
-                session.update(add_obstacles=[{"name": f"box{k}_{i}", "pose": (0.9 + 0.1 * i, 0.2 + 0.3 * k, 0.0),
-                                               "length": 0.05, "width": 0.05}])
-        except Exception as e:
-            errors.append(e)
+        for i in range(10):
+            session.update(add_obstacles=[{"name": f"box{k}_{i}", "pose": (0.9 + 0.1 * i, 0.2 + 0.3 * k, 0.0),
+                                           "length": 0.05, "width": 0.05}])
 
-    threads = [threading.Thread(target=work, args=(k,)) for k in range(3)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(timeout=120)
-    assert not errors
+    assert not run_in_threads(work, 3)
     assert session.scene.to_yaml().count("name: box") == 30
