@@ -2,6 +2,7 @@
 // (docs/design.md §9): degrees of freedom, joint names and limits, reach.
 #include "commands.hpp"
 
+#include "arplace/io/atomic_file.hpp"
 #include "arplace/io/robot_yaml.hpp"
 #include "arplace/robot/chain.hpp"
 
@@ -20,13 +21,7 @@ struct RobotArgs {
 int runRobotInfo(const RobotArgs& args) {
   const bool toStdout = checkOutputOptions({{"--json", args.json}});
   const RobotDescription robot = io::loadRobot(args.robot);
-  if (!args.json.empty()) {
-    const std::string text = io::robotInfoJson(robot);
-    if (args.json == io::kStdoutPath)
-      std::fputs(text.c_str(), stdout);
-    else
-      io::writeFileAtomically(args.json, text);
-  }
+  if (!args.json.empty()) io::writeFileAtomically(args.json, io::robotInfoJson(robot));  // '-': stdout
   if (toStdout) return 0;
   std::printf("%s: base radius %.3f m, height %.3f m, %zu arm(s)\n", robot.name.c_str(), robot.baseRadius,
               robot.baseHeight, robot.arms.size());
