@@ -28,7 +28,6 @@ namespace arplace::cli {
 namespace {
 
 // Random IK starts per sample (docs/reliability.md): a map has up to millions of samples.
-constexpr int kMaxRestarts = 100;
 
 struct CapmapArgs {
   // build
@@ -81,10 +80,9 @@ int runBuild(const CapmapArgs& args) {
   const RobotDescription robot = io::loadRobot(args.robot);
   const std::optional<Arm> side = armFromString(args.arm);
   if (!side) throw InvalidInput("", "--arm", "expected 'right' or 'left', got '" + args.arm + "'");
-  const ArmDescription* arm = robot.arm(*side);
-  if (arm == nullptr) throw InvalidInput(args.robot, "arms", "the robot has no " + args.arm + " arm");
+  const ArmDescription* arm = &io::requireArm(robot, *side, args.robot);
   requireInRange("--jobs", args.jobs, 1, kMaxJobs);
-  requireInRange("--restarts", args.restarts, 0, kMaxRestarts);
+  requireInRange("--restarts", args.restarts, 0, kMaxIkRestarts);
   const bool toStdout = checkOutputOptions({{"--out", args.out}, {"--json", args.json}});
 
   CapabilityMapOptions options;
@@ -133,9 +131,7 @@ int runQuery(const CapmapArgs& args) {
   const CapabilityMap map = io::loadCapabilityMap(args.map);
   if (!args.robot.empty()) {
     const RobotDescription robot = io::loadRobot(args.robot);
-    const ArmDescription* arm = robot.arm(map.header().side);
-    if (arm == nullptr) throw InvalidInput(args.robot, "arms", "the robot has no " + map.header().arm + " arm");
-    requireCompatible(map, robot, *arm, args.map);
+    requireCompatible(map, robot, io::requireArm(robot, map.header().side, args.robot), args.map);
   }
   const Eigen::Vector3d position = parseTriple(args.tool, "--tool", "X,Y,Z [m]");
   const Eigen::Vector3d approach = parseTriple(args.approach, "--approach", "AX,AY,AZ");

@@ -34,7 +34,6 @@ namespace arplace::cli {
 namespace {
 
 // The largest --limit: above the size of any design (docs/gathering.md), so no limit in effect.
-constexpr long kMaxLimit = 1000000000;
 
 struct GatherArgs {
   std::string config;
@@ -96,7 +95,7 @@ int runGather(const GatherArgs& args) {
     if (!jsonPath.empty() && jsonPath != "-" && shard.count > 1) jsonPath += ".rank" + std::to_string(shard.index);
   }
   requireInRange("--jobs", args.jobs, 1, kMaxJobs);
-  requireInRange("--limit", args.limit, 0, kMaxLimit);
+  requireInRange("--limit", args.limit, 0, kMaxGatherLimit);
   const bool toStdout = checkOutputOptions({{"--json", args.json}}, {{"--report", args.report}});
   const RobotDescription robot = io::loadRobot(config.robot);
   const std::vector<std::unique_ptr<Prefilter>> owned = io::makePrefilters(config, robot, args.config);

@@ -1,6 +1,7 @@
 #pragma once
 // Subcommands of the `arplace` program. Each cmd_*.cpp registers itself with a static
 // CommandRegistration; main() adds them in name order and runs the chosen one.
+#include "arplace/base/parallel.hpp"
 #include "arplace/io/atomic_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -33,8 +34,7 @@ struct CommandRegistration {
   CommandRegistration(std::string name, Adder add) { commandRegistry().push_back({std::move(name), std::move(add)}); }
 };
 
-/// The most worker threads any --jobs accepts.
-inline constexpr int kMaxJobs = 1024;
+/// The most worker threads any --jobs accepts: arplace::kMaxJobs (base/parallel.hpp).
 
 /// One output option of a command and the value it was given ("--json", "out.json").
 struct OutputOption {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "arplace/base/error.hpp"
+#include "arplace/base/parallel.hpp"
 #include "arplace/eval/config.hpp"
 #include "arplace/eval/report.hpp"
 #include "arplace/eval/study.hpp"
@@ -209,6 +210,12 @@ std::vector<std::vector<double>> matrixRows(py::handle v, const std::string& fie
   return castField<std::vector<std::vector<double>>>(v, field, "a matrix (a list of rows of numbers)");
 }
 
+// `jobs=` of the long calls: 1 to kMaxJobs worker threads.
+void requireJobs(int jobs) {
+  if (jobs < 1 || jobs > kMaxJobs)
+    throw InvalidInput(kSource, "jobs", "must be in [1, " + std::to_string(kMaxJobs) + "]");
+}
+
 // ---- grids as numpy --------------------------------------------------------------------------
 
 // A read-only (height, width) float32 view of `grid`'s cells (row 0 at the grid origin, the
@@ -363,7 +370,8 @@ std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string
   if (grasp.empty()) throw InvalidInput(kSource, "grasp", "must not be empty");
   if (!(energy > 0.0 && energy <= 1.0))
     throw InvalidInput(kSource, "energy", "must be in (0, 1], got " + io::yaml::formatNumber(energy));
-  if (jobs < 0 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [0, 1024] (0: every core)");
+  if (jobs < 0 || jobs > kMaxJobs)
+    throw InvalidInput(kSource, "jobs", "must be in [0, " + std::to_string(kMaxJobs) + "] (0: every core)");
   LearnOptions options;
   options.grasp = grasp;
   options.arm = *a;
@@ -395,8 +403,9 @@ std::unique_ptr<PyLearnResult> learn(const std::string& store, const std::string
 // stops the gathering after committing the rows finished so far (the next gather resumes there).
 py::dict gatherPy(const std::string& configPath, const std::string& storePath, int jobs, long limit,
                   std::optional<std::pair<int, int>> shard, const py::object& progress, double interval) {
-  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
-  if (limit < 0 || limit > 1'000'000'000L) throw InvalidInput(kSource, "limit", "must be in [0, 1e9]");
+  requireJobs(jobs);
+  if (limit < 0 || limit > kMaxGatherLimit)
+    throw InvalidInput(kSource, "limit", "must be in [0, " + std::to_string(kMaxGatherLimit) + "]");
   if (!(interval >= 0.0 && interval <= 3600.0))
     throw InvalidInput(kSource, "progress_interval", "must be in [0, 3600] s");
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
@@ -452,9 +461,7 @@ class PyEpisodeRunner {
     py::gil_scoped_release release;
     config_ = io::loadGatherConfig(configPath);
     const RobotDescription robot = io::loadRobot(config_.robot);
-    if (robot.arm(config_.plan.arm) == nullptr)
-      throw InvalidInput(config_.robot.string(), "arms",
-                         "the robot has no " + std::string(toString(config_.plan.arm)) + " arm");
+    io::requireArm(robot, config_.plan.arm, config_.robot.string());
     runner_ = makeRunnerFactory(config_, robot)();
   }
 
@@ -509,7 +516,7 @@ class PyEpisodeRunner {
 // stops the study once its running units are done, and nothing is written.
 py::object evaluatePy(const std::string& configPath, const std::string& out, int jobs,
                       const std::optional<std::vector<std::string>>& studies, const py::object& progress) {
-  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
+  requireJobs(jobs);
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw InvalidInput(kSource, "progress", "must be callable or None");
   std::string summary;
@@ -559,8 +566,9 @@ std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPa
                                                       const py::object& progress) {
   const std::optional<Arm> side = armFromString(arm);
   if (!side) throw InvalidInput(kSource, "arm", "expected 'right' or 'left', got '" + arm + "'");
-  if (jobs < 1 || jobs > 1024) throw InvalidInput(kSource, "jobs", "must be in [1, 1024]");
-  if (restarts < 0 || restarts > 100) throw InvalidInput(kSource, "restarts", "must be in [0, 100]");
+  requireJobs(jobs);
+  if (restarts < 0 || restarts > kMaxIkRestarts)
+    throw InvalidInput(kSource, "restarts", "must be in [0, " + std::to_string(kMaxIkRestarts) + "]");
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw InvalidInput(kSource, "progress", "must be callable or None");
   CapabilityMapOptions options;
@@ -579,9 +587,8 @@ std::unique_ptr<PyCapabilityMap> buildCapabilityMapPy(const std::string& robotPa
   };
   py::gil_scoped_release release;
   const RobotDescription robot = io::loadRobot(robotPath);
-  const ArmDescription* a = robot.arm(*side);
-  if (a == nullptr) throw InvalidInput(robotPath, "arms", "the robot has no " + arm + " arm");
-  return std::make_unique<PyCapabilityMap>(PyCapabilityMap{buildCapabilityMap(*a, robot.name, options)});
+  return std::make_unique<PyCapabilityMap>(
+      PyCapabilityMap{buildCapabilityMap(io::requireArm(robot, *side, robotPath), robot.name, options)});
 }
 
 // ---- sessions --------------------------------------------------------------------------------

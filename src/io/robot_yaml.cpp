@@ -161,6 +161,13 @@ RobotDescription parseRobot(std::string_view yaml, std::string_view source) {
 
 RobotDescription loadRobot(const std::filesystem::path& path) { return parseRobot(readFile(path), path.string()); }
 
+const ArmDescription& requireArm(const RobotDescription& robot, Arm side, std::string_view robotFile) {
+  const ArmDescription* arm = robot.arm(side);
+  if (arm == nullptr)
+    throw InvalidInput(robotFile, "arms", "the robot has no " + std::string(toString(side)) + " arm");
+  return *arm;
+}
+
 std::string robotInfoJson(const RobotDescription& robot) {
   nlohmann::json arms = nlohmann::json::array();
   for (const ArmDescription& arm : robot.arms) {

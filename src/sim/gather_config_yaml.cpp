@@ -4,6 +4,7 @@
 #include "arplace/experience/experience.hpp"
 #include "arplace/geometry/polygon.hpp"
 #include "arplace/io/atomic_file.hpp"
+#include "arplace/io/robot_yaml.hpp"
 #include "arplace/io/strict_yaml.hpp"
 #include "arplace/sim/capability_map.hpp"
 #include "arplace/sim/capability_map_file.hpp"
@@ -254,8 +255,7 @@ GatherConfig loadGatherConfig(const std::filesystem::path& path) {
 std::vector<std::unique_ptr<Prefilter>> makePrefilters(const GatherConfig& config, const RobotDescription& robot,
                                                      const std::filesystem::path& configPath) {
   const std::string source = configPath.string();
-  if (robot.arm(config.plan.arm) == nullptr)
-    throw InvalidInput(config.robot.string(), "arms", "the robot has no " + std::string(toString(config.plan.arm)) + " arm");
+  requireArm(robot, config.plan.arm, config.robot.string());
   std::vector<std::unique_ptr<Prefilter>> owned;
   for (std::size_t i = 0; i < config.prefilters.size(); ++i) {
     const io::PrefilterSpec& spec = config.prefilters[i];

@@ -10,6 +10,10 @@
 
 namespace arplace {
 
+/// The most worker threads a user may ask for (`--jobs` of every command, `jobs=` of the Python
+/// module).
+inline constexpr int kMaxJobs = 1024;
+
 /// The task of index `index` [0, count), run by worker `worker` [0, parallelWorkers(count, jobs)).
 using ParallelTask = std::function<void(std::size_t index, int worker)>;
 /// Called after each finished task with the number of finished tasks; calls never overlap.

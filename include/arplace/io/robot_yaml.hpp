@@ -14,6 +14,10 @@ namespace arplace::io {
 RobotDescription parseRobot(std::string_view yaml, std::string_view source);
 RobotDescription loadRobot(const std::filesystem::path& path);
 
+/// The robot's arm of `side`. @throws InvalidInput (source `robotFile`, field "arms") "the robot
+/// has no <side> arm"
+const ArmDescription& requireArm(const RobotDescription& robot, Arm side, std::string_view robotFile);
+
 /// `arplace robot info --json` (docs/design.md §9): {"name", "base_link", "base": {"radius",
 /// "height"}, "arms": [{"name", "side", "tip_link", "dof", "joints": [names], "limits": [[lower,
 /// upper], ...] (null for a continuous joint), "reach"}]}, each arm as its kinematic chain

@@ -130,6 +130,10 @@ Eigen::Matrix3d toolOrientation(const Eigen::Vector3d& approach, double roll);
 /// tool offset): 16 hex digits of FNV-1a over the numbers printed with 17 significant digits.
 std::string armKinematicsHash(const ArmDescription& arm);
 
+/// The most random IK starts per sample a user may ask for (`capmap build --restarts`, the Python
+/// module's restarts=).
+inline constexpr int kMaxIkRestarts = 100;
+
 struct CapabilityMapOptions {
   double voxelSize = 0.05;    ///< [m]
   int directions = 64;        ///< approach directions per voxel

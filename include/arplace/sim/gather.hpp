@@ -40,6 +40,9 @@ struct GatherProgress {
   double etaS = -1.0;    ///< estimated remaining wall time [s]; < 0 when unknown
 };
 
+/// The largest `limit` a user may ask for (`gather --limit`, the Python module's limit=).
+inline constexpr long kMaxGatherLimit = 1'000'000'000;
+
 struct GatherOptions {
   int jobs = 1;            ///< worker threads, each with its own runner (>= 1)
   GatherShard shard;
